@@ -53,7 +53,10 @@ struct Kinematics<T> {
     rate: [T; 6],
     world_from_a: M3<T>,
     jinv: LeftJacobianInv<T>,
-    origin_c: V3<T>,
+    /// C's origin from body c's centre of mass, world axes.
+    arm_c: V3<T>,
+    /// C's origin from body a's centre of mass, world axes.
+    arm_a_to_c: V3<T>,
 }
 
 impl Bushing {
@@ -93,47 +96,25 @@ impl Bushing {
     pub fn rest_offset(&self) -> [f64; 6] {
         self.rest_offset
     }
+    /// The diagonals of K and C, if both matrices are diagonal.
+    pub(crate) fn diagonal_terms(&self) -> Option<([f64; 6], [f64; 6])> {
+        self.diagonal
+    }
+    /// `R_aA` and `R_cC` as matrices (`None` for the identity).
+    pub(crate) fn frame_rotation_matrices(&self) -> [Option<M3<f64>>; 2] {
+        self.frame_rotations
+    }
     /// Re-point the bushing at other bodies (used when a world is rebuilt).
     pub fn set_bodies(&mut self, a: Option<RigidBodyHandle>, c: Option<RigidBodyHandle>) {
         self.body_a = a;
         self.body_c = c;
     }
 
-    fn kinematics<T: Scalar>(&self, a: &GenericState<T>, c: &GenericState<T>) -> Kinematics<T> {
-        let xa = &self.body_a_from_frame_a;
-        let xc = &self.body_c_from_frame_c;
-        let origin_a = a.point(xa.translation);
-        let origin_c = c.point(xc.translation);
-        let world_from_a = times_frame(&a.rot, &self.frame_rotations[0]);
-        let world_from_c = times_frame(&c.rot, &self.frame_rotations[1]);
-        let d = origin_c - origin_a;
-        let p = world_from_a.tmul_v(&d);
-        let (theta, cos_half, sin2_half) = rotation_log_half(&world_from_a.tmul_m(&world_from_c));
-        let vel_c = c.linvel + c.angvel.cross(&(origin_c - c.com));
-        let vel_a = a.linvel + a.angvel.cross(&(origin_a - a.com));
-        let p_rate = world_from_a.tmul_v(&(vel_c - vel_a - a.angvel.cross(&d)));
-        let jinv = LeftJacobianInv::from_half_angle(theta, cos_half, sin2_half);
-        let theta_rate = jinv.mul_v(&world_from_a.tmul_v(&(c.angvel - a.angvel)));
-        Kinematics {
-            delta: [p.0[0], p.0[1], p.0[2], theta.0[0], theta.0[1], theta.0[2]],
-            rate: [
-                p_rate.0[0],
-                p_rate.0[1],
-                p_rate.0[2],
-                theta_rate.0[0],
-                theta_rate.0[1],
-                theta_rate.0[2],
-            ],
-            world_from_a,
-            jinv,
-            origin_c,
-        }
-    }
-
     /// The generalized force `f = −K(δ−δ₀) − Cδ̇ + f_p` in frame A (what the bushing transmits to
     /// body c), and the deflection it comes from.
     pub fn generalized_force(&self, a: &BodyState, c: &BodyState) -> ([f64; 6], Deflection) {
-        let k = self.kinematics(
+        let k = kinematics(
+            self,
             &GenericState::<f64>::from_state(a),
             &GenericState::<f64>::from_state(c),
         );
@@ -165,15 +146,58 @@ impl Bushing {
 
 impl DifferentiableElement for Bushing {
     fn generic_wrench<T: Scalar>(&self, a: &GenericState<T>, c: &GenericState<T>) -> [V3<T>; 4] {
-        let k = self.kinematics(a, c);
-        let f = self.force_from(&k.delta, &k.rate);
-        let force_on_c = k.world_from_a.mul_v(&V3([f[0], f[1], f[2]]));
-        let couple = k.world_from_a.mul_v(&k.jinv.tmul_v(&V3([f[3], f[4], f[5]])));
-        let torque_c = (k.origin_c - c.com).cross(&force_on_c) + couple;
-        // The same force acts at the same point (C's origin) on body a: no internal couple.
-        let torque_a = -((k.origin_c - a.com).cross(&force_on_c) + couple);
-        [-force_on_c, torque_a, force_on_c, torque_c]
+        bushing_wrench(self, a, c)
     }
+}
+
+/// The deflection, its rate and the frames they are expressed in. `crate::batch` repeats these
+/// steps, operation for operation, four bushings at a time: change both together.
+#[inline(always)]
+fn kinematics<T: Scalar>(p: &Bushing, a: &GenericState<T>, c: &GenericState<T>) -> Kinematics<T> {
+    let lever_a = V3::from_vec(p.body_a_from_frame_a.translation - a.local_com);
+    let lever_c = V3::from_vec(p.body_c_from_frame_c.translation - c.local_com);
+    let arm_a = a.rot.mul_v(&lever_a);
+    let arm_c = c.rot.mul_v(&lever_c);
+    let origin_a = a.com + arm_a;
+    let origin_c = c.com + arm_c;
+    let world_from_a = times_frame(&a.rot, &p.frame_rotations[0]);
+    let world_from_c = times_frame(&c.rot, &p.frame_rotations[1]);
+    let d = origin_c - origin_a;
+    let pos = world_from_a.tmul_v(&d);
+    let (theta, cos_half, sin2_half) = rotation_log_half(&world_from_a.tmul_m(&world_from_c));
+    let vel_c = c.linvel + c.angvel.cross(&arm_c);
+    let vel_a = a.linvel + a.angvel.cross(&arm_a);
+    let pos_rate = world_from_a.tmul_v(&(vel_c - vel_a - a.angvel.cross(&d)));
+    let jinv = LeftJacobianInv::from_half_angle(theta, cos_half, sin2_half);
+    let theta_rate = jinv.mul_v(&world_from_a.tmul_v(&(c.angvel - a.angvel)));
+    Kinematics {
+        delta: [pos.0[0], pos.0[1], pos.0[2], theta.0[0], theta.0[1], theta.0[2]],
+        rate: [
+            pos_rate.0[0],
+            pos_rate.0[1],
+            pos_rate.0[2],
+            theta_rate.0[0],
+            theta_rate.0[1],
+            theta_rate.0[2],
+        ],
+        world_from_a,
+        jinv,
+        arm_c,
+        arm_a_to_c: arm_a + d,
+    }
+}
+
+/// The bushing's wrench `[F_a, τ_a, F_c, τ_c]` (world axes, torques about the centres of mass).
+#[inline(always)]
+fn bushing_wrench<T: Scalar>(p: &Bushing, a: &GenericState<T>, c: &GenericState<T>) -> [V3<T>; 4] {
+    let k = kinematics(p, a, c);
+    let f = p.force_from(&k.delta, &k.rate);
+    let force_on_c = k.world_from_a.mul_v(&V3([f[0], f[1], f[2]]));
+    let couple = k.world_from_a.mul_v(&k.jinv.tmul_v(&V3([f[3], f[4], f[5]])));
+    let torque_c = k.arm_c.cross(&force_on_c) + couple;
+    // The same force acts at the same point (C's origin) on body a: no internal couple.
+    let torque_a = -(k.arm_a_to_c.cross(&force_on_c) + couple);
+    [-force_on_c, torque_a, force_on_c, torque_c]
 }
 
 impl ForceElement for Bushing {

@@ -8,6 +8,7 @@
 //! implementation (`f64` for stepping, dual numbers for the Jacobians): see [`element`].
 //! SI units throughout. The physics is documented in `docs/bushing.md`.
 
+mod batch;
 pub mod bushing;
 pub mod element;
 pub mod error;

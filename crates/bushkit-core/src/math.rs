@@ -32,6 +32,10 @@ pub trait Scalar:
     fn cos(self) -> Self;
     /// Four-quadrant arctangent of `self / x`.
     fn atan2(self, x: Self) -> Self;
+    /// True for dual numbers: their perturbed rotations are orthogonal only to first order, so
+    /// [`rotation_log_half`] normalises the quaternion it extracts (for `f64` the quaternion of
+    /// an orthonormal matrix is unit to round-off and the normalisation is skipped).
+    const CARRIES_DERIVATIVES: bool = false;
 }
 
 impl Scalar for f64 {
@@ -163,6 +167,7 @@ impl<const N: usize> Div for Dual<N> {
 }
 
 impl<const N: usize> Scalar for Dual<N> {
+    const CARRIES_DERIVATIVES: bool = true;
     fn c(x: f64) -> Self {
         Self { v: x, d: [0.0; N] }
     }
@@ -198,22 +203,27 @@ pub struct V3<T>(pub [T; 3]);
 
 impl<T: Scalar> V3<T> {
     /// The zero vector.
+    #[inline(always)]
     pub fn zero() -> Self {
         V3([T::c(0.0); 3])
     }
     /// From an `f64` glam vector.
+    #[inline(always)]
     pub fn from_vec(v: Vector) -> Self {
         V3([T::c(v.x), T::c(v.y), T::c(v.z)])
     }
     /// Components.
+    #[inline(always)]
     pub fn new(x: T, y: T, z: T) -> Self {
         V3([x, y, z])
     }
     /// Dot product.
+    #[inline(always)]
     pub fn dot(&self, o: &Self) -> T {
         self.0[0] * o.0[0] + self.0[1] * o.0[1] + self.0[2] * o.0[2]
     }
     /// Cross product.
+    #[inline(always)]
     pub fn cross(&self, o: &Self) -> Self {
         let (a, b) = (&self.0, &o.0);
         V3([
@@ -223,14 +233,17 @@ impl<T: Scalar> V3<T> {
         ])
     }
     /// Euclidean norm squared.
+    #[inline(always)]
     pub fn norm2(&self) -> T {
         self.dot(self)
     }
     /// Scale by a scalar.
+    #[inline(always)]
     pub fn scale(&self, s: T) -> Self {
         V3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
     }
     /// Real parts as glam.
+    #[inline(always)]
     pub fn re(&self) -> Vector {
         Vector::new(self.0[0].re(), self.0[1].re(), self.0[2].re())
     }
@@ -238,18 +251,21 @@ impl<T: Scalar> V3<T> {
 
 impl<T: Scalar> Add for V3<T> {
     type Output = Self;
+    #[inline(always)]
     fn add(self, o: Self) -> Self {
         V3([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
     }
 }
 impl<T: Scalar> Sub for V3<T> {
     type Output = Self;
+    #[inline(always)]
     fn sub(self, o: Self) -> Self {
         V3([self.0[0] - o.0[0], self.0[1] - o.0[1], self.0[2] - o.0[2]])
     }
 }
 impl<T: Scalar> Neg for V3<T> {
     type Output = Self;
+    #[inline(always)]
     fn neg(self) -> Self {
         V3([-self.0[0], -self.0[1], -self.0[2]])
     }
@@ -261,11 +277,13 @@ pub struct M3<T>(pub [[T; 3]; 3]);
 
 impl<T: Scalar> M3<T> {
     /// The identity.
+    #[inline(always)]
     pub fn identity() -> Self {
         let (o, z) = (T::c(1.0), T::c(0.0));
         M3([[o, z, z], [z, o, z], [z, z, o]])
     }
     /// The rotation matrix of an `f64` unit quaternion.
+    #[inline(always)]
     pub fn from_quat(q: rapier3d_f64::math::Rotation) -> Self {
         let m = rapier3d_f64::glamx::DMat3::from_quat(q);
         // glam is column-major: m.col(j)[i] = m[i][j].
@@ -278,12 +296,14 @@ impl<T: Scalar> M3<T> {
         M3(r)
     }
     /// The skew matrix `[v]×` with `[v]× w = v × w`.
+    #[inline(always)]
     pub fn skew(v: &V3<T>) -> Self {
         let z = T::c(0.0);
         let [x, y, w] = v.0;
         M3([[z, -w, y], [w, z, -x], [-y, x, z]])
     }
     /// `self · v`.
+    #[inline(always)]
     pub fn mul_v(&self, v: &V3<T>) -> V3<T> {
         let m = &self.0;
         V3([
@@ -293,6 +313,7 @@ impl<T: Scalar> M3<T> {
         ])
     }
     /// `selfᵀ · v`.
+    #[inline(always)]
     pub fn tmul_v(&self, v: &V3<T>) -> V3<T> {
         let m = &self.0;
         V3([
@@ -302,6 +323,7 @@ impl<T: Scalar> M3<T> {
         ])
     }
     /// `self · o`.
+    #[inline(always)]
     pub fn mul_m(&self, o: &Self) -> Self {
         let mut r = [[T::c(0.0); 3]; 3];
         for i in 0..3 {
@@ -312,6 +334,7 @@ impl<T: Scalar> M3<T> {
         M3(r)
     }
     /// `selfᵀ · o`.
+    #[inline(always)]
     pub fn tmul_m(&self, o: &Self) -> Self {
         let mut r = [[T::c(0.0); 3]; 3];
         for i in 0..3 {
@@ -322,6 +345,7 @@ impl<T: Scalar> M3<T> {
         M3(r)
     }
     /// Transpose.
+    #[inline(always)]
     pub fn transpose(&self) -> Self {
         let m = &self.0;
         M3([
@@ -330,6 +354,7 @@ impl<T: Scalar> M3<T> {
             [m[0][2], m[1][2], m[2][2]],
         ])
     }
+    #[inline(always)]
     fn trace(&self) -> T {
         self.0[0][0] + self.0[1][1] + self.0[2][2]
     }
@@ -346,19 +371,91 @@ pub fn rotation_log<T: Scalar>(r: &M3<T>) -> V3<T> {
 /// `θ = log(R)` together with the half-angle terms `(cos(θ/2), sin²(θ/2))` of its quaternion,
 /// which [`LeftJacobianInv::from_half_angle`] needs (no trigonometric call).
 pub fn rotation_log_half<T: Scalar>(r: &M3<T>) -> (V3<T>, T, T) {
+    log_half_branching(r)
+}
+
+/// Below `s/w = 1/4` (|θ| < 0.49 rad) `θ/s = 2·atan(s/w)/s` is summed as a series.
+pub(crate) const ATAN_SERIES_BELOW: f64 = 0.0625;
+/// Below `|θ|² = 1/4` the `β` of `J_l⁻¹` is summed as a series (8 terms reach round-off there;
+/// the closed form loses digits to cancellation at small angles). Every rotation the
+/// [`ATAN_SERIES_BELOW`] branch accepts (|θ| < 0.49 rad) is inside it, which the batched
+/// bushing kernel relies on.
+pub(crate) const JINV_SERIES_BELOW: f64 = 0.25;
+
+/// The quaternion `(w, x, y, z)` of `R` from the branch of Shepperd's method where `w` is the
+/// largest component (`tr` = trace of `R`), not yet normalised.
+#[inline(always)]
+fn quat_w_major<T: Scalar>(m: &[[T; 3]; 3], tr: T) -> (T, T, T, T) {
+    let one = T::c(1.0);
+    let s = (tr + one).sqrt() * 2.0; // 4w
+    let inv = one / s;
+    (
+        s * 0.25,
+        (m[2][1] - m[1][2]) * inv,
+        (m[0][2] - m[2][0]) * inv,
+        (m[1][0] - m[0][1]) * inv,
+    )
+}
+
+/// `1/|q|` for dual numbers (see [`Scalar::CARRIES_DERIVATIVES`]), 1 otherwise: normalising
+/// does not change first derivatives of a unit quaternion.
+#[inline(always)]
+fn inv_norm<T: Scalar>(w: T, x: T, y: T, z: T) -> T {
+    if T::CARRIES_DERIVATIVES {
+        T::c(1.0) / (w * w + x * x + y * y + z * z).sqrt()
+    } else {
+        T::c(1.0)
+    }
+}
+
+/// `θ/s = 2·atan2(s, w)/s` for `s² < w²/16`: the series `atan(u)/u = Σ (−u²)ᵏ/(2k+1)` reaches
+/// round-off in 14 terms (libm's atan2 costs ~500 instructions a call, the series ~30).
+#[inline(always)]
+fn atan_ratio_series<T: Scalar>(s2: T, w2: T, w: T) -> T {
+    let u2 = s2 / w2;
+    let mut q = T::c(1.0 / 27.0);
+    for k in (0..13).rev() {
+        q = T::c(1.0 / (2 * k + 1) as f64) - u2 * q;
+    }
+    q * 2.0 / w
+}
+
+/// `β(θ) = (1 − (θ/2)·cot(θ/2))/θ² = Σₙ |B₂ₙ| θ²⁽ⁿ⁻¹⁾/(2n)!` (B = Bernoulli numbers), the
+/// first 8 terms in Horner form.
+pub(crate) const JINV_SERIES: [f64; 8] = [
+        1.0 / 12.0,
+        1.0 / 720.0,
+        1.0 / 30240.0,
+        1.0 / 1209600.0,
+        1.0 / 47900160.0,
+        691.0 / 1307674368000.0,
+        1.0 / 74724249600.0,
+    3617.0 / 10670622842880000.0,
+];
+
+#[inline(always)]
+fn jinv_beta_series<T: Scalar>(t2: T) -> T {
+    let mut q = T::c(JINV_SERIES[7]);
+    for c in JINV_SERIES[..7].iter().rev() {
+        q = t2 * q + *c;
+    }
+    q
+}
+
+#[inline(always)]
+fn jinv_beta_closed<T: Scalar>(t2: T, w: T, s2: T) -> T {
+    T::c(1.0) / t2 - w / (t2.sqrt() * s2.sqrt() * 2.0)
+}
+
+/// The scalar implementation of [`rotation_log_half`]: Shepperd's method picks the largest
+/// quaternion component, then `θ = v·2·atan2(s, w)/s` with `s = |v|`.
+fn log_half_branching<T: Scalar>(r: &M3<T>) -> (V3<T>, T, T) {
     let m = &r.0;
     let tr = r.trace();
     let one = T::c(1.0);
     // (w, x, y, z) scaled by 4·(largest component), then normalised.
     let (w, x, y, z) = if tr.re() >= m[0][0].re() && tr.re() >= m[1][1].re() && tr.re() >= m[2][2].re() {
-        let s = (tr + one).sqrt() * 2.0; // 4w
-        let inv = one / s;
-        (
-            s * 0.25,
-            (m[2][1] - m[1][2]) * inv,
-            (m[0][2] - m[2][0]) * inv,
-            (m[1][0] - m[0][1]) * inv,
-        )
+        quat_w_major(m, tr)
     } else if m[0][0].re() >= m[1][1].re() && m[0][0].re() >= m[2][2].re() {
         let s = (one + m[0][0] - m[1][1] - m[2][2]).sqrt() * 2.0; // 4x
         let inv = one / s;
@@ -387,23 +484,13 @@ pub fn rotation_log_half<T: Scalar>(r: &M3<T>) -> (V3<T>, T, T) {
             s * 0.25,
         )
     };
-    // The dual part of a perturbed rotation is orthogonal only to first order; normalising keeps
-    // the value exact and does not change first derivatives of a unit quaternion.
-    let inv_n = one / (w * w + x * x + y * y + z * z).sqrt();
+    let inv_n = inv_norm(w, x, y, z);
     let inv_n = if w.re() < 0.0 { -inv_n } else { inv_n };
     let (w, v) = (w * inv_n, V3([x * inv_n, y * inv_n, z * inv_n]));
     let s2 = v.norm2();
-    // θ = v · 2·atan2(s, w)/s with s = |v|. Below s/w = 1/4 (|θ| < 0.49 rad) the series
-    // atan(u)/u = Σ (−u²)ᵏ/(2k+1) reaches round-off in 14 terms; libm's atan2 costs ~500
-    // instructions a call, the series ~30.
     let w2 = w * w;
-    let f = if s2.re() < 0.0625 * w2.re() {
-        let u2 = s2 / w2;
-        let mut q = T::c(1.0 / 27.0);
-        for k in (0..13).rev() {
-            q = T::c(1.0 / (2 * k + 1) as f64) - u2 * q;
-        }
-        q * 2.0 / w
+    let f = if s2.re() < ATAN_SERIES_BELOW * w2.re() {
+        atan_ratio_series(s2, w2, w)
     } else {
         let s = s2.sqrt();
         s.atan2(w) * 2.0 / s
@@ -421,22 +508,27 @@ pub struct LeftJacobianInv<T> {
 impl<T: Scalar> LeftJacobianInv<T> {
     /// From `θ` and its quaternion's `cos(θ/2)`, `sin²(θ/2)`: `β = 1/θ² − cos(θ/2)/(2θ·sin(θ/2))`,
     /// which equals `1/θ² − (1 + cos θ)/(2θ sin θ)` without a trigonometric call.
+    #[inline(always)]
     pub fn from_half_angle(theta: V3<T>, w: T, s2: T) -> Self {
         let t2 = theta.norm2();
-        let beta = if t2.re() < 1e-6 {
-            T::c(1.0 / 12.0) + t2 * (1.0 / 720.0) + t2 * t2 * (1.0 / 30240.0)
-        } else {
-            T::c(1.0) / t2 - w / (t2.sqrt() * s2.sqrt() * 2.0)
-        };
-        Self { theta, beta }
+        Self {
+            theta,
+            beta: if t2.re() < JINV_SERIES_BELOW {
+                jinv_beta_series(t2)
+            } else {
+                jinv_beta_closed(t2, w, s2)
+            },
+        }
     }
     /// `J_l⁻¹·v = v − ½ θ×v + β θ×(θ×v)`.
+    #[inline(always)]
     pub fn mul_v(&self, v: &V3<T>) -> V3<T> {
         let tv = self.theta.cross(v);
         let ttv = self.theta.cross(&tv);
         *v - tv.scale(T::c(0.5)) + ttv.scale(self.beta)
     }
     /// `J_l⁻ᵀ·v = v + ½ θ×v + β θ×(θ×v)`.
+    #[inline(always)]
     pub fn tmul_v(&self, v: &V3<T>) -> V3<T> {
         let tv = self.theta.cross(v);
         let ttv = self.theta.cross(&tv);
@@ -485,3 +577,4 @@ pub fn perturb_pose(world_from_body: &Pose, com_local: Vector, dx: Vector, dphi:
     let new_com = com + dx;
     Pose::from_parts(new_com - rot * com_local, rot)
 }
+

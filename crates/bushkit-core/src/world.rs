@@ -6,10 +6,11 @@ use rapier3d_f64::dynamics::{RigidBody, RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
+use crate::batch::LaneBatch;
 use crate::bushing::Bushing;
 use crate::element::{BodyState, DifferentiableElement, ForceElement, GenericState, PairWrench, Wrench};
 use crate::error::CoreError;
-use crate::math::V3;
+use crate::batch::LANES;
 use crate::set::{ElementHandle, ElementSet};
 use crate::spring::LinearSpring;
 
@@ -116,38 +117,30 @@ pub struct World {
     handles: HashMap<String, RigidBodyHandle>,
     prescribed: Vec<(RigidBodyHandle, Prescribed)>,
     /// Velocities of dynamic bodies before the last step (for the half-step damping velocity).
-    /// Indexed by the body handle's raw index; `None` for bodies without history.
+    /// Indexed like `scratch`; `None` for bodies without history.
     previous_velocity: Vec<Option<(Vector, Vector)>>,
-    /// `apply_forces`'s per-body buffer, indexed by the handle's raw index (reused allocation).
+    /// rapier's velocities of dynamic bodies as `apply_forces` read them (becomes
+    /// `previous_velocity` when the step is taken).
+    current_velocity: Vec<Option<(Vector, Vector)>>,
+    /// The states custom elements see, indexed like `scratch` (filled only when there are
+    /// custom elements).
+    states: Vec<BodyState>,
+    /// `apply_forces`'s per-body buffer: entry 0 is the world, entry `i + 1` the body with raw
+    /// index `i` (reused allocation).
     scratch: Vec<Slot>,
-    /// `apply_forces`'s per-element wrenches (reused allocation).
-    pending: Vec<(Option<usize>, Option<usize>, PairWrench)>,
+    /// The states the elements see, indexed like `scratch` (the batched bushings read these).
+    generic: Vec<GenericState<f64>>,
+    /// `apply_forces`'s per-element wrenches `[F_a, τ_a, F_b, τ_b]`, in element order.
+    pending: Vec<[Vector; 4]>,
+    /// The element sets compiled for `apply_forces` (rebuilt when a set or the body count changes).
+    program: Option<Program>,
     stability_cache: Option<((u64, u64, u64, usize), StabilityEstimate)>,
-}
-
-fn pair(w: [V3<f64>; 4]) -> PairWrench {
-    PairWrench {
-        on_a: Wrench {
-            force: w[0].re(),
-            torque: w[1].re(),
-        },
-        on_b: Wrench {
-            force: w[2].re(),
-            torque: w[3].re(),
-        },
-    }
 }
 
 /// One body's entry in [`World::apply_forces`]'s buffer.
 #[derive(Clone, Copy)]
 struct Slot {
     handle: Option<RigidBodyHandle>,
-    /// The state the elements see (prescribed, or with the half-step velocity).
-    state: BodyState,
-    /// The same state as the generic elements compute with (rotation matrix, world COM).
-    generic: GenericState<f64>,
-    /// rapier's velocities, recorded for the next half-step estimate.
-    raw_velocity: (Vector, Vector),
     wrench: Wrench,
     dynamic: bool,
     write: bool,
@@ -156,9 +149,6 @@ struct Slot {
 impl Slot {
     const EMPTY: Slot = Slot {
         handle: None,
-        state: BodyState::WORLD,
-        generic: GenericState::<f64>::WORLD,
-        raw_velocity: (Vector::ZERO, Vector::ZERO),
         wrench: Wrench {
             force: Vector::ZERO,
             torque: Vector::ZERO,
@@ -166,6 +156,106 @@ impl Slot {
         dynamic: false,
         write: false,
     };
+}
+
+/// The slot of a body handle (`None` = the world, slot 0).
+fn slot_of(h: Option<RigidBodyHandle>) -> usize {
+    h.map_or(0, |h| h.into_raw_parts().0 as usize + 1)
+}
+
+/// An element as `apply_forces` runs it: its bodies and their slots.
+struct Entry<E> {
+    handle: ElementHandle<E>,
+    bodies: [Option<RigidBodyHandle>; 2],
+    slots: [usize; 2],
+}
+
+impl<E> Entry<E> {
+    fn new(handle: ElementHandle<E>, bodies: [Option<RigidBodyHandle>; 2]) -> Self {
+        Self {
+            handle,
+            bodies,
+            slots: bodies.map(slot_of),
+        }
+    }
+}
+
+/// The element sets compiled for [`World::apply_forces`]: element order is bushings, springs,
+/// custom elements, each in its set's order; bushings with diagonal K and C are packed into
+/// [`LaneBatch`]es.
+struct Program {
+    key: (u64, u64, u64, usize),
+    bushings: Vec<Entry<Bushing>>,
+    springs: Vec<Entry<LinearSpring>>,
+    custom: Vec<Entry<Box<dyn ForceElement>>>,
+    batches: Vec<LaneBatch>,
+    /// Bushings (indices into `bushings`) evaluated one at a time.
+    scalar_bushings: Vec<usize>,
+}
+
+impl Program {
+    fn key(w: &World) -> (u64, u64, u64, usize) {
+        (
+            w.bushings.version(),
+            w.springs.version(),
+            w.custom.version(),
+            w.physics.bodies.len(),
+        )
+    }
+
+    fn compile(w: &World) -> Self {
+        let bushings: Vec<_> = w.bushings.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
+        let springs = w.springs.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
+        let custom = w.custom.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
+        let batched = LaneBatch::available();
+        let mut lanes = Vec::new();
+        let mut scalar_bushings = Vec::new();
+        for (i, (entry, (_, b))) in bushings.iter().zip(w.bushings.iter()).enumerate() {
+            match b.lane_terms().filter(|_| batched) {
+                Some(t) => lanes.push((t, i, entry.slots[0], entry.slots[1])),
+                None => scalar_bushings.push(i),
+            }
+        }
+        // Bushings without frame rotations first, so that most batches skip the products.
+        lanes.sort_by_key(|(t, ..)| t.rotations.iter().any(Option::is_some));
+        Self {
+            key: Self::key(w),
+            bushings,
+            springs,
+            custom,
+            batches: lanes.chunks(LANES).map(LaneBatch::new).collect(),
+            scalar_bushings,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.bushings.len() + self.springs.len() + self.custom.len()
+    }
+}
+
+/// `Err(UnknownBody)` unless both of the element's bodies are in the slot table.
+fn check_bodies<E>(slots: &[Slot], e: &Entry<E>, name: impl Fn() -> String) -> Result<(), CoreError> {
+    for (k, which) in [(0, "first body"), (1, "second body")] {
+        let known = match e.bodies[k] {
+            None => true,
+            Some(h) => slots.get(e.slots[k]).is_some_and(|s| s.handle == Some(h)),
+        };
+        if !known {
+            return Err(CoreError::UnknownBody {
+                element: name(),
+                which: which.to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn flatten(w: &PairWrench) -> [Vector; 4] {
+    [w.on_a.force, w.on_a.torque, w.on_b.force, w.on_b.torque]
+}
+
+fn is_finite4(w: &[Vector; 4]) -> bool {
+    (w[0] + w[1] + w[2] + w[3]).is_finite()
 }
 
 fn name_of(names: &HashMap<RigidBodyHandle, String>, h: RigidBodyHandle) -> String {
@@ -194,8 +284,12 @@ impl World {
             handles: HashMap::new(),
             prescribed: Vec::new(),
             previous_velocity: Vec::new(),
+            current_velocity: Vec::new(),
+            states: Vec::new(),
             scratch: Vec::new(),
+            generic: Vec::new(),
             pending: Vec::new(),
+            program: None,
             stability_cache: None,
         };
         w.names.insert(ground, "ground".into());
@@ -402,19 +496,18 @@ impl World {
         best
     }
 
-    fn cached_stability(&mut self) -> StabilityEstimate {
+    fn cached_stability(&mut self) -> &StabilityEstimate {
         let key = (
             self.bushings.version(),
             self.springs.version(),
             self.custom.version(),
             self.physics.bodies.len(),
         );
-        if let Some((_, s)) = self.stability_cache.as_ref().filter(|(k, _)| *k == key) {
-            return s.clone();
-        }
-        let s = self.stability();
-        self.stability_cache = Some((key, s.clone()));
-        s
+        let entry = match self.stability_cache.take() {
+            Some((k, s)) if k == key => (k, s),
+            _ => (key, self.stability()),
+        };
+        &self.stability_cache.insert(entry).1
     }
 
     /// Number of substeps `step()` will take, or the error it will return.
@@ -428,19 +521,20 @@ impl World {
         if self.options.time_step == TimeStepPolicy::Unchecked {
             return Ok(1);
         }
+        let (safety, policy) = (self.options.stability_safety, self.options.time_step);
         let s = self.cached_stability();
-        let limit = s.critical_dt * self.options.stability_safety;
+        let limit = s.critical_dt * safety;
         if dt <= limit {
             return Ok(1);
         }
-        match self.options.time_step {
+        match policy {
             TimeStepPolicy::Substep => Ok((dt / limit).ceil() as usize),
             _ => Err(CoreError::TimeStepTooLarge {
                 dt,
                 limit,
                 omega_max: s.omega_max,
-                element: s.element,
-                body: s.body,
+                element: s.element.clone(),
+                body: s.body.clone(),
             }),
         }
     }
@@ -458,30 +552,71 @@ impl World {
     /// Apply all element forces for the current state without stepping (user forces are reset
     /// first). Useful to inspect `user_force()` or to drive rapier from another loop.
     pub fn apply_forces(&mut self) -> Result<(), CoreError> {
+        self.read_bodies()?;
+        if self.program.as_ref().is_none_or(|p| p.key != Program::key(self)) {
+            self.program = Some(Program::compile(self));
+        }
+        let Some(program) = self.program.take() else {
+            return Ok(());
+        };
+        let result = self.evaluate(&program);
+        self.program = Some(program);
+        result?;
+        // One mutable access per loaded body: every mutable access puts the body on rapier's
+        // modified list, which rapier's next step processes body by body.
+        for s in self.scratch.iter().filter(|s| s.write) {
+            if let Some(rb) = s.handle.and_then(|h| self.physics.bodies.get_mut(h)) {
+                rb.reset_forces(false);
+                rb.reset_torques(false);
+                rb.add_force(s.wrench.force, false);
+                rb.add_torque(s.wrench.torque, false);
+            }
+        }
+        Ok(())
+    }
+
+    /// One pass over the bodies: each body's state is read once and shared by all its
+    /// elements; the finiteness check and the half-step velocity are done here too.
+    #[inline(never)]
+    fn read_bodies(&mut self) -> Result<(), CoreError> {
         let t = self.time;
         let ip = &self.physics.integration_parameters;
         let v_cap = ip.normalized_max_linear_velocity * ip.length_unit;
+        let v_warn2 = (0.999 * v_cap) * (0.999 * v_cap);
         let half_step = self.options.damping_velocity == DampingVelocity::HalfStep;
-        let slots = &mut self.scratch;
+        let keep_states = !self.custom.is_empty();
+        let (slots, generic, raw) = (&mut self.scratch, &mut self.generic, &mut self.current_velocity);
         slots.iter_mut().for_each(|s| s.handle = None);
-        // One pass over the bodies: each body's state is read once and shared by all its
-        // elements; the finiteness check and the half-step velocity are done here too.
+        raw.iter_mut().for_each(|r| *r = None);
+        if slots.is_empty() {
+            slots.push(Slot::EMPTY);
+            generic.push(GenericState::<f64>::WORLD);
+            self.states.push(BodyState::WORLD);
+        }
         for (h, rb) in self.physics.bodies.iter() {
-            let i = h.into_raw_parts().0 as usize;
+            let i = slot_of(Some(h));
             if slots.len() <= i {
                 slots.resize(i + 1, Slot::EMPTY);
+                generic.resize(i + 1, GenericState::<f64>::WORLD);
+                self.states.resize(i + 1, BodyState::WORLD);
+            }
+            if raw.len() <= i {
+                raw.resize(i + 1, None);
             }
             let dynamic = rb.is_dynamic();
             let mut state = BodyState::of(rb);
             if dynamic {
-                if !state.is_finite() {
+                let (p, v, w) = (&state.world_from_body, state.linvel, state.angvel);
+                // One sum is finite iff every term is (an overflow to ∞ is a divergence too).
+                let sum = p.translation.element_sum() + p.rotation.to_array().iter().sum::<f64>();
+                if !(sum + v.element_sum() + w.element_sum()).is_finite() {
                     return Err(CoreError::Diverged {
                         body: name_of(&self.names, h),
                         time: t,
                         what: "has a non-finite pose or velocity".into(),
                     });
                 }
-                if state.linvel.length() >= 0.999 * v_cap {
+                if v.length_squared() >= v_warn2 {
                     return Err(CoreError::Diverged {
                         body: name_of(&self.names, h),
                         time: t,
@@ -489,88 +624,104 @@ impl World {
                     });
                 }
             }
-            let raw_velocity = (state.linvel, state.angvel);
+            if dynamic {
+                raw[i] = Some((state.linvel, state.angvel));
+            }
             if let Some((_, m)) = self.prescribed.iter().find(|(p, _)| *p == h) {
                 state = m(t);
             } else if let Some(Some((v0, w0))) = self.previous_velocity.get(i).filter(|_| half_step) {
                 state.linvel += 0.5 * (state.linvel - *v0);
                 state.angvel += 0.5 * (state.angvel - *w0);
             }
+            generic[i] = GenericState::from_state(&state);
+            if keep_states {
+                self.states[i] = state;
+            }
             slots[i] = Slot {
                 handle: Some(h),
-                generic: GenericState::from_state(&state),
-                state,
-                raw_velocity,
                 wrench: Wrench::default(),
                 dynamic,
                 write: dynamic && (rb.user_force() != Vector::ZERO || rb.user_torque() != Vector::ZERO),
             };
         }
-        let index = |h: Option<RigidBodyHandle>, name: &str, which: &str| match h {
-            None => Ok(None),
-            Some(h) => {
-                let i = h.into_raw_parts().0 as usize;
-                match slots.get(i) {
-                    Some(s) if s.handle == Some(h) => Ok(Some(i)),
-                    _ => Err(CoreError::UnknownBody {
-                        element: name.to_string(),
-                        which: which.to_string(),
-                    }),
-                }
-            }
-        };
-        let mut pending: Vec<(Option<usize>, Option<usize>, PairWrench)> = std::mem::take(&mut self.pending);
+        Ok(())
+    }
+
+    /// Every element's wrench for the states `read_bodies` left, summed per body.
+    #[inline(never)]
+    fn evaluate(&mut self, program: &Program) -> Result<(), CoreError> {
+        let t = self.time;
+        let (slots, generic) = (&mut self.scratch, &self.generic);
+        let pending = &mut self.pending;
         pending.clear();
-        {
-            let slots = &*slots;
-            let generic = |i: Option<usize>| i.map_or(&GenericState::<f64>::WORLD, |i| &slots[i].generic);
-            let state = |i: Option<usize>| i.map_or(BodyState::WORLD, |i| slots[i].state);
-            let mut push = |name: &str, ia, ib, w: PairWrench| {
-                if !w.on_a.is_finite() || !w.on_b.is_finite() {
-                    return Err(CoreError::NonFiniteForce {
-                        element: name.to_string(),
-                        time: t,
-                    });
+        pending.resize(program.len(), [Vector::ZERO; 4]);
+        for e in &program.bushings {
+            check_bodies(slots, e, || self.bushings.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+        }
+        for e in &program.springs {
+            check_bodies(slots, e, || self.springs.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+        }
+        for e in &program.custom {
+            check_bodies(slots, e, || self.custom.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+        }
+        // Batched bushings; a lane that comes out non-finite (a rotation beyond the batch's
+        // branch) is redone one at a time below.
+        let mut redo = Vec::new();
+        for batch in &program.batches {
+            match batch.wrenches(generic) {
+                Some(w) => {
+                    for (l, w) in w.iter().enumerate().take(batch.used) {
+                        pending[batch.output[l]] = *w;
+                        if !is_finite4(w) {
+                            redo.push(batch.output[l]);
+                        }
+                    }
                 }
-                pending.push((ia, ib, w));
-                Ok(())
-            };
-            for (_, e) in self.bushings.iter() {
-                let ia = index(e.body_a(), e.name(), "first body")?;
-                let ib = index(e.body_c(), e.name(), "second body")?;
-                push(e.name(), ia, ib, pair(e.generic_wrench(generic(ia), generic(ib))))?;
-            }
-            for (_, e) in self.springs.iter() {
-                let ia = index(e.body_a(), e.name(), "first body")?;
-                let ib = index(e.body_b(), e.name(), "second body")?;
-                push(e.name(), ia, ib, pair(e.generic_wrench(generic(ia), generic(ib))))?;
-            }
-            for (_, e) in self.custom.iter() {
-                let [ha, hb] = e.bodies();
-                let ia = index(ha, e.name(), "first body")?;
-                let ib = index(hb, e.name(), "second body")?;
-                push(e.name(), ia, ib, e.wrench(&state(ia), &state(ib)))?;
+                None => redo.extend(&batch.output[..batch.used]),
             }
         }
-        for (ia, ib, w) in &pending {
-            for (i, w) in [(ia, &w.on_a), (ib, &w.on_b)] {
-                if let Some(i) = i {
-                    let s = &mut slots[*i];
-                    s.wrench.force += w.force;
-                    s.wrench.torque += w.torque;
-                    s.write |= s.dynamic;
-                }
+        let fail = |name: &str| CoreError::NonFiniteForce {
+            element: name.to_string(),
+            time: t,
+        };
+        for i in redo.into_iter().chain(program.scalar_bushings.iter().copied()) {
+            let e = &program.bushings[i];
+            let Some(b) = self.bushings.get(e.handle) else { continue };
+            let w = b.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]);
+            pending[i] = w.map(|v| v.re());
+            if !is_finite4(&pending[i]) {
+                return Err(fail(b.name()));
             }
         }
-        self.pending = pending;
-        // One mutable access per loaded body: every mutable access puts the body on rapier's
-        // modified list, which rapier's next step processes body by body.
-        for s in slots.iter().filter(|s| s.write) {
-            if let Some(rb) = s.handle.and_then(|h| self.physics.bodies.get_mut(h)) {
-                rb.reset_forces(false);
-                rb.reset_torques(false);
-                rb.add_force(s.wrench.force, false);
-                rb.add_torque(s.wrench.torque, false);
+        let mut out = program.bushings.len();
+        for e in &program.springs {
+            if let Some(s) = self.springs.get(e.handle) {
+                pending[out] = s.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]).map(|v| v.re());
+                if !is_finite4(&pending[out]) {
+                    return Err(fail(s.name()));
+                }
+            }
+            out += 1;
+        }
+        for e in &program.custom {
+            if let Some(c) = self.custom.get(e.handle) {
+                pending[out] = flatten(&c.wrench(&self.states[e.slots[0]], &self.states[e.slots[1]]));
+                if !is_finite4(&pending[out]) {
+                    return Err(fail(c.name()));
+                }
+            }
+            out += 1;
+        }
+        // Sum per body in element order (slot 0, the world, collects and is never written).
+        let all = program.bushings.iter().map(|e| e.slots);
+        let all = all.chain(program.springs.iter().map(|e| e.slots));
+        let all = all.chain(program.custom.iter().map(|e| e.slots));
+        for (w, [ia, ib]) in pending.iter().zip(all) {
+            for (i, f, tq) in [(ia, w[0], w[1]), (ib, w[2], w[3])] {
+                let s = &mut slots[i];
+                s.wrench.force += f;
+                s.wrench.torque += tq;
+                s.write |= s.dynamic;
             }
         }
         Ok(())
@@ -591,11 +742,8 @@ impl World {
             }
         }
         if self.options.damping_velocity == DampingVelocity::HalfStep {
-            let prev = &mut self.previous_velocity;
-            prev.resize(self.scratch.len(), None);
-            for (p, s) in prev.iter_mut().zip(&self.scratch) {
-                *p = (s.handle.is_some() && s.dynamic).then_some(s.raw_velocity);
-            }
+            // This step's velocities become the history of the next one.
+            std::mem::swap(&mut self.previous_velocity, &mut self.current_velocity);
         }
         self.physics.gravity = self.options.gravity;
         self.physics.integration_parameters.dt = h;

@@ -1,0 +1,540 @@
+//! Bushings evaluated four at a time with AVX.
+//!
+//! [`World::apply_forces`](crate::World::apply_forces) spends most of its time in bushings. On
+//! x86-64 CPUs with AVX (detected at run time) bushings with diagonal K and C are evaluated
+//! [`LANES`] at a time in 256-bit registers by [`LaneBatch::wrenches`]: a transcription of the
+//! scalar `f64` evaluation (`bushing.rs`, `kinematics` and `bushing_wrench`) that performs the same
+//! IEEE operations in the same order (no fused multiply-add), so that every lane is bit-identical
+//! to [`Bushing::wrench`](crate::ForceElement::wrench) — the test `batch_matches_scalar_bitwise`
+//! asserts it on random states, frames and parameters. The scalar code stays the one source
+//! of the physics (its dual-number evaluation gives the Jacobians); a change there must be
+//! repeated here, and the test fails until it is.
+//!
+//! The kernel evaluates only the small-rotation branch of the rotation logarithm
+//! (|θ| < 0.49 rad, where the scalar code sums a series instead of calling `atan2`). A lane
+//! outside it comes out NaN and the caller evaluates that bushing in `f64`. Without AVX, and
+//! for bushings with a full K or C, everything runs in `f64`.
+
+use rapier3d_f64::math::Vector;
+
+use crate::bushing::Bushing;
+use crate::element::GenericState;
+use crate::math::M3;
+
+/// Bushings per batch (f64 lanes of a 256-bit register).
+pub(crate) const LANES: usize = 4;
+
+/// One bushing's constants, as a lane of a [`LaneBatch`] holds them.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LaneTerms {
+    /// Frame A's origin in body a [m].
+    pub translation_a: Vector,
+    /// Frame C's origin in body c [m].
+    pub translation_c: Vector,
+    /// `R_aA`, `R_cC` (`None` = identity).
+    pub rotations: [Option<M3<f64>>; 2],
+    /// Diagonal stiffness [N/m, N·m/rad].
+    pub k: [f64; 6],
+    /// Diagonal damping [N·s/m, N·m·s/rad].
+    pub c: [f64; 6],
+    /// Preload [N, N·m].
+    pub preload: [f64; 6],
+    /// Neutral offset [m, rad].
+    pub rest_offset: [f64; 6],
+}
+
+/// Four values, one per lane.
+type L4 = [f64; LANES];
+
+/// Up to [`LANES`] bushings with diagonal K and C, packed lane by lane.
+#[derive(Clone, Debug)]
+pub(crate) struct LaneBatch {
+    /// Lanes in use (the rest repeat the last bushing and are ignored).
+    pub used: usize,
+    /// Where each lane's wrench goes in the caller's output.
+    pub output: [usize; LANES],
+    /// Index of each lane's first body in the caller's body table.
+    pub body_a: [usize; LANES],
+    /// Index of each lane's second body.
+    pub body_c: [usize; LANES],
+    translation_a: [L4; 3],
+    translation_c: [L4; 3],
+    /// `R_aA` and `R_cC` per lane (the identity where a bushing has none); `None` when no
+    /// bushing of the batch has a frame rotation.
+    rotations: Option<[[[L4; 3]; 3]; 2]>,
+    k: [L4; 6],
+    c: [L4; 6],
+    preload: [L4; 6],
+    neg_rest: [L4; 6],
+}
+
+impl LaneBatch {
+    /// Pack 1..=[`LANES`] bushings: `(terms, output index, body a index, body c index)`.
+    pub fn new(items: &[(LaneTerms, usize, usize, usize)]) -> Self {
+        let pick = |l: usize| &items[l.min(items.len().saturating_sub(1))];
+        let lanes = |f: &dyn Fn(&LaneTerms) -> f64| -> L4 { std::array::from_fn(|l| f(&pick(l).0)) };
+        let v3 = |f: &dyn Fn(&LaneTerms) -> Vector| -> [L4; 3] {
+            std::array::from_fn(|i| lanes(&|t| f(t).to_array()[i]))
+        };
+        let six = |f: &dyn Fn(&LaneTerms) -> [f64; 6]| -> [L4; 6] { std::array::from_fn(|i| lanes(&|t| f(t)[i])) };
+        let id = M3::<f64>::identity();
+        let m3 = |which: usize| -> [[L4; 3]; 3] {
+            std::array::from_fn(|i| std::array::from_fn(|j| lanes(&|t| t.rotations[which].unwrap_or(id).0[i][j])))
+        };
+        let rotated = items.iter().any(|it| it.0.rotations.iter().any(Option::is_some));
+        Self {
+            used: items.len(),
+            output: std::array::from_fn(|l| pick(l).1),
+            body_a: std::array::from_fn(|l| pick(l).2),
+            body_c: std::array::from_fn(|l| pick(l).3),
+            translation_a: v3(&|t| t.translation_a),
+            translation_c: v3(&|t| t.translation_c),
+            rotations: rotated.then(|| [m3(0), m3(1)]),
+            k: six(&|t| t.k),
+            c: six(&|t| t.c),
+            preload: six(&|t| t.preload),
+            neg_rest: six(&|t| t.rest_offset.map(|x| -x)),
+        }
+    }
+
+    /// True if this CPU runs the batched kernel.
+    pub fn available() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            std::arch::is_x86_feature_detected!("avx")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    /// The wrenches `[F_a, τ_a, F_c, τ_c]` of every lane given the states of all bodies
+    /// (`bodies[i]` is the body with index `i`), or `None` if the CPU lacks AVX.
+    pub fn wrenches(&self, bodies: &[GenericState<f64>]) -> Option<[[Vector; 4]; LANES]> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: `kernel` is a `#[target_feature(enable = "avx")]` function, whose only
+            // requirement is that the CPU supports AVX, detected just above. This is the
+            // workspace's one `unsafe` (ADR 0004).
+            #[allow(unsafe_code)]
+            return Some(unsafe { avx::kernel(self, bodies) });
+        }
+        let _ = bodies;
+        None
+    }
+}
+
+impl Bushing {
+    /// The constants of the batched kernel, or `None` if K or C is not diagonal.
+    pub(crate) fn lane_terms(&self) -> Option<LaneTerms> {
+        let (k, c) = self.diagonal_terms()?;
+        Some(LaneTerms {
+            translation_a: self.frame_a().translation,
+            translation_c: self.frame_c().translation,
+            rotations: self.frame_rotation_matrices(),
+            k,
+            c,
+            preload: self.preload(),
+            rest_offset: self.rest_offset(),
+        })
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    //! The kernel in AVX intrinsics. Every function carries `#[target_feature(enable = "avx")]`,
+    //! which makes the intrinsics safe to call; none of them enables FMA.
+    use std::arch::x86_64::*;
+
+    use rapier3d_f64::math::Vector;
+
+    use super::{L4, LANES, LaneBatch};
+    use crate::element::GenericState;
+    use crate::math::{ATAN_SERIES_BELOW, JINV_SERIES};
+
+    type X = __m256d;
+    type V = [X; 3];
+    type M = [[X; 3]; 3];
+
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn add(a: X, b: X) -> X {
+        _mm256_add_pd(a, b)
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn sub(a: X, b: X) -> X {
+        _mm256_sub_pd(a, b)
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn mul(a: X, b: X) -> X {
+        _mm256_mul_pd(a, b)
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn div(a: X, b: X) -> X {
+        _mm256_div_pd(a, b)
+    }
+    /// `−a`: flips the sign bit, as `f64` negation does.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn neg(a: X) -> X {
+        _mm256_xor_pd(a, _mm256_set1_pd(-0.0))
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn splat(x: f64) -> X {
+        _mm256_set1_pd(x)
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn load(x: &L4) -> X {
+        _mm256_set_pd(x[3], x[2], x[1], x[0])
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn lanes(x: X) -> L4 {
+        let (lo, hi) = (_mm256_extractf128_pd::<0>(x), _mm256_extractf128_pd::<1>(x));
+        [
+            _mm_cvtsd_f64(lo),
+            _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)),
+            _mm_cvtsd_f64(hi),
+            _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi)),
+        ]
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn vadd(a: V, b: V) -> V {
+        [add(a[0], b[0]), add(a[1], b[1]), add(a[2], b[2])]
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn vsub(a: V, b: V) -> V {
+        [sub(a[0], b[0]), sub(a[1], b[1]), sub(a[2], b[2])]
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn vneg(a: V) -> V {
+        [neg(a[0]), neg(a[1]), neg(a[2])]
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn scale(a: V, s: X) -> V {
+        [mul(a[0], s), mul(a[1], s), mul(a[2], s)]
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn dot(a: V, b: V) -> X {
+        add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2]))
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn cross(a: V, b: V) -> V {
+        [
+            sub(mul(a[1], b[2]), mul(a[2], b[1])),
+            sub(mul(a[2], b[0]), mul(a[0], b[2])),
+            sub(mul(a[0], b[1]), mul(a[1], b[0])),
+        ]
+    }
+    /// `m·v`.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn mul_v(m: &M, v: V) -> V {
+        let mut r = [_mm256_setzero_pd(); 3];
+        for i in 0..3 {
+            r[i] = add(add(mul(m[i][0], v[0]), mul(m[i][1], v[1])), mul(m[i][2], v[2]));
+        }
+        r
+    }
+    /// `mᵀ·v`.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn tmul_v(m: &M, v: V) -> V {
+        let mut r = [_mm256_setzero_pd(); 3];
+        for j in 0..3 {
+            r[j] = add(add(mul(m[0][j], v[0]), mul(m[1][j], v[1])), mul(m[2][j], v[2]));
+        }
+        r
+    }
+    /// `a·b`.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn mul_m(a: &M, b: &M) -> M {
+        let mut r = [[_mm256_setzero_pd(); 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                r[i][j] = add(add(mul(a[i][0], b[0][j]), mul(a[i][1], b[1][j])), mul(a[i][2], b[2][j]));
+            }
+        }
+        r
+    }
+    /// `aᵀ·b`.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn tmul_m(a: &M, b: &M) -> M {
+        let mut r = [[_mm256_setzero_pd(); 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                r[i][j] = add(add(mul(a[0][i], b[0][j]), mul(a[1][i], b[1][j])), mul(a[2][i], b[2][j]));
+            }
+        }
+        r
+    }
+    /// `J_l⁻¹·v = (v − ½ θ×v) + β θ×(θ×v)` (`sign` = −1), or `J_l⁻ᵀ·v` (`sign` = +1).
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn jinv(theta: V, beta: X, v: V, transpose: bool) -> V {
+        let tv = cross(theta, v);
+        let ttv = cross(theta, tv);
+        let half = scale(tv, splat(0.5));
+        let first = if transpose { vadd(v, half) } else { vsub(v, half) };
+        vadd(first, scale(ttv, beta))
+    }
+
+    /// The bodies `index[l]`, lane by lane.
+    struct Bodies {
+        com: V,
+        rot: M,
+        linvel: V,
+        angvel: V,
+        local_com: V,
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn gather(bodies: &[GenericState<f64>], index: &[usize; LANES]) -> Bodies {
+        let [b0, b1, b2, b3] = [&bodies[index[0]], &bodies[index[1]], &bodies[index[2]], &bodies[index[3]]];
+        // One body's 21 numbers in a row: com, rot (row-major), linvel, angvel, local com.
+        #[target_feature(enable = "avx")]
+        #[inline]
+        fn flat(s: &GenericState<f64>) -> [f64; 21] {
+            let r = &s.rot.0;
+            [
+                s.com.0[0],
+                s.com.0[1],
+                s.com.0[2],
+                r[0][0],
+                r[0][1],
+                r[0][2],
+                r[1][0],
+                r[1][1],
+                r[1][2],
+                r[2][0],
+                r[2][1],
+                r[2][2],
+                s.linvel.0[0],
+                s.linvel.0[1],
+                s.linvel.0[2],
+                s.angvel.0[0],
+                s.angvel.0[1],
+                s.angvel.0[2],
+                s.local_com.x,
+                s.local_com.y,
+                s.local_com.z,
+            ]
+        }
+        let (f0, f1, f2, f3) = (flat(b0), flat(b1), flat(b2), flat(b3));
+        let mut x = [_mm256_setzero_pd(); 21];
+        for k in 0..21 {
+            x[k] = _mm256_set_pd(f3[k], f2[k], f1[k], f0[k]);
+        }
+        Bodies {
+            com: [x[0], x[1], x[2]],
+            rot: [[x[3], x[4], x[5]], [x[6], x[7], x[8]], [x[9], x[10], x[11]]],
+            linvel: [x[12], x[13], x[14]],
+            angvel: [x[15], x[16], x[17]],
+            local_com: [x[18], x[19], x[20]],
+        }
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn load3(x: &[L4; 3]) -> V {
+        [load(&x[0]), load(&x[1]), load(&x[2])]
+    }
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn load33(x: &[[L4; 3]; 3]) -> M {
+        [load3(&x[0]), load3(&x[1]), load3(&x[2])]
+    }
+
+    /// The batch's wrenches; see the module documentation for what it must match.
+    #[target_feature(enable = "avx")]
+    pub(super) fn kernel(b: &LaneBatch, bodies: &[GenericState<f64>]) -> [[Vector; 4]; LANES] {
+        let (a, c) = (gather(bodies, &b.body_a), gather(bodies, &b.body_c));
+        // Kinematics: frame origins, frame rotations, deflection.
+        let arm_a = mul_v(&a.rot, vsub(load3(&b.translation_a), a.local_com));
+        let arm_c = mul_v(&c.rot, vsub(load3(&b.translation_c), c.local_com));
+        let origin_a = vadd(a.com, arm_a);
+        let origin_c = vadd(c.com, arm_c);
+        let (world_from_a, world_from_c) = match &b.rotations {
+            Some([ra, rc]) => (mul_m(&a.rot, &load33(ra)), mul_m(&c.rot, &load33(rc))),
+            None => (a.rot, c.rot),
+        };
+        let d = vsub(origin_c, origin_a);
+        let pos = tmul_v(&world_from_a, d);
+        // Rotation vector of R_AC: Shepperd's w-major branch and the atan series.
+        let r = tmul_m(&world_from_a, &world_from_c);
+        let tr = add(add(r[0][0], r[1][1]), r[2][2]);
+        let one = splat(1.0);
+        let s = mul(_mm256_sqrt_pd(add(tr, one)), splat(2.0));
+        let inv = div(one, s);
+        let w = mul(s, splat(0.25));
+        let v = [
+            mul(sub(r[2][1], r[1][2]), inv),
+            mul(sub(r[0][2], r[2][0]), inv),
+            mul(sub(r[1][0], r[0][1]), inv),
+        ];
+        let s2 = dot(v, v);
+        let w2 = mul(w, w);
+        let w_major = _mm256_and_pd(
+            _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(tr, r[0][0]), _mm256_cmp_pd::<_CMP_GE_OQ>(tr, r[1][1])),
+            _mm256_cmp_pd::<_CMP_GE_OQ>(tr, r[2][2]),
+        );
+        let small = _mm256_cmp_pd::<_CMP_LT_OQ>(s2, mul(splat(ATAN_SERIES_BELOW), w2));
+        let u2 = div(s2, w2);
+        let mut q = splat(1.0 / 27.0);
+        for k in (0..13).rev() {
+            q = sub(splat(1.0 / (2 * k + 1) as f64), mul(u2, q));
+        }
+        let f = div(mul(q, splat(2.0)), w);
+        let f = _mm256_blendv_pd(splat(f64::NAN), f, _mm256_and_pd(w_major, small));
+        let theta = scale(v, f);
+        // Rates.
+        let vel_c = vadd(c.linvel, cross(c.angvel, arm_c));
+        let vel_a = vadd(a.linvel, cross(a.angvel, arm_a));
+        let pos_rate = tmul_v(&world_from_a, vsub(vsub(vel_c, vel_a), cross(a.angvel, d)));
+        // β of J_l⁻¹: its series branch holds for every lane the atan branch accepted.
+        let t2 = dot(theta, theta);
+        let mut beta = splat(JINV_SERIES[7]);
+        for k in JINV_SERIES[..7].iter().rev() {
+            beta = add(mul(t2, beta), splat(*k));
+        }
+        let theta_rate = jinv(theta, beta, tmul_v(&world_from_a, vsub(c.angvel, a.angvel)), false);
+        // Force law: f = f_p − K(δ − δ₀) − C·δ̇ (diagonal K, C).
+        let delta = [pos[0], pos[1], pos[2], theta[0], theta[1], theta[2]];
+        let rate = [pos_rate[0], pos_rate[1], pos_rate[2], theta_rate[0], theta_rate[1], theta_rate[2]];
+        let mut f = [_mm256_setzero_pd(); 6];
+        for i in 0..6 {
+            let e = add(delta[i], load(&b.neg_rest[i]));
+            f[i] = sub(sub(load(&b.preload[i]), mul(e, load(&b.k[i]))), mul(rate[i], load(&b.c[i])));
+        }
+        // Wrenches on the bodies.
+        let force_on_c = mul_v(&world_from_a, [f[0], f[1], f[2]]);
+        let couple = mul_v(&world_from_a, jinv(theta, beta, [f[3], f[4], f[5]], true));
+        let torque_c = vadd(cross(arm_c, force_on_c), couple);
+        let torque_a = vneg(vadd(cross(vadd(arm_a, d), force_on_c), couple));
+        let w = [vneg(force_on_c), torque_a, force_on_c, torque_c];
+        let mut out = [[Vector::ZERO; 4]; LANES];
+        for (k, v) in w.iter().enumerate() {
+            let (x, y, z) = (lanes(v[0]), lanes(v[1]), lanes(v[2]));
+            for (l, o) in out.iter_mut().enumerate() {
+                o[k] = Vector::new(x[l], y[l], z[l]);
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::element::{BodyState, ForceElement};
+    use crate::{BushingBuilder, Wrench};
+    use nalgebra::Matrix6;
+    use rapier3d_f64::math::{Pose, Rotation};
+
+    /// A small deterministic generator (xorshift) for reproducible random states.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+        fn vec(&mut self, s: f64) -> Vector {
+            Vector::new(self.next() * s, self.next() * s, self.next() * s)
+        }
+        fn rot(&mut self, max_angle: f64) -> Rotation {
+            let axis = self.vec(1.0).normalize_or(Vector::X);
+            Rotation::from_axis_angle(axis, self.next().abs() * max_angle)
+        }
+    }
+
+    fn random_bushing(rng: &mut Rng, rotated: bool) -> Bushing {
+        let pose = |rng: &mut Rng| {
+            let r = if rotated { rng.rot(0.1) } else { Rotation::IDENTITY };
+            Pose::from_parts(rng.vec(0.1), r)
+        };
+        let d = |rng: &mut Rng, s: f64| Matrix6::from_fn(|i, j| if i == j { (rng.next() + 1.5) * s } else { 0.0 });
+        BushingBuilder::new(None, None)
+            .frame_a(pose(rng))
+            .frame_c(pose(rng))
+            .stiffness(d(rng, 1e4))
+            .damping(d(rng, 10.0))
+            .preload(std::array::from_fn(|_| rng.next()))
+            .rest_offset(std::array::from_fn(|_| rng.next() * 0.01))
+            .build()
+            .expect("valid bushing")
+    }
+
+    fn random_state(rng: &mut Rng, max_angle: f64) -> BodyState {
+        BodyState {
+            world_from_body: Pose::from_parts(rng.vec(0.01), rng.rot(max_angle)),
+            local_com: rng.vec(0.02),
+            linvel: rng.vec(1.0),
+            angvel: rng.vec(2.0),
+        }
+    }
+
+    /// Every lane equals the scalar wrench bit for bit (small rotations), and lanes beyond
+    /// the small-rotation branch come out non-finite (so the caller redoes them in f64).
+    #[test]
+    fn batch_matches_scalar_bitwise() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut exact, mut flagged) = (0, 0);
+        for round in 0..500 {
+            let rotated = round % 2 == 1;
+            let max_angle = if round % 5 == 0 { 3.0 } else { 0.1 };
+            let bodies: Vec<BodyState> = (0..5).map(|_| random_state(&mut rng, max_angle)).collect();
+            let generic: Vec<GenericState<f64>> = bodies.iter().map(GenericState::from_state).collect();
+            let n = 1 + round % LANES;
+            let bushings: Vec<Bushing> = (0..n).map(|_| random_bushing(&mut rng, rotated)).collect();
+            let items: Vec<_> = bushings
+                .iter()
+                .enumerate()
+                .map(|(l, b)| (b.lane_terms().expect("diagonal"), l, l % 5, (l + 1 + round) % 5))
+                .collect();
+            let batch = LaneBatch::new(&items);
+            let Some(w) = batch.wrenches(&generic) else {
+                eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
+                return;
+            };
+            for (l, b) in bushings.iter().enumerate() {
+                let s = b.wrench(&bodies[items[l].2], &bodies[items[l].3]);
+                let lane = [
+                    Wrench {
+                        force: w[l][0],
+                        torque: w[l][1],
+                    },
+                    Wrench {
+                        force: w[l][2],
+                        torque: w[l][3],
+                    },
+                ];
+                if lane.iter().all(Wrench::is_finite) {
+                    assert_eq!(lane, [s.on_a, s.on_b], "round {round} lane {l}");
+                    exact += 1;
+                } else {
+                    flagged += 1;
+                }
+            }
+        }
+        // Both kinds occurred, and most lanes are exact.
+        assert!(exact > 3 * flagged && flagged > 10, "exact {exact}, flagged {flagged}");
+    }
+}
