@@ -306,47 +306,21 @@ mod avx {
     #[target_feature(enable = "avx")]
     #[inline]
     fn gather(bodies: &[GenericState<f64>], index: &[usize; LANES]) -> Bodies {
-        let [b0, b1, b2, b3] = [&bodies[index[0]], &bodies[index[1]], &bodies[index[2]], &bodies[index[3]]];
-        // One body's 21 numbers in a row: com, rot (row-major), linvel, angvel, local com.
-        #[target_feature(enable = "avx")]
-        #[inline]
-        fn flat(s: &GenericState<f64>) -> [f64; 21] {
-            let r = &s.rot.0;
+        let b = [&bodies[index[0]], &bodies[index[1]], &bodies[index[2]], &bodies[index[3]]];
+        let v = |f: fn(&GenericState<f64>) -> [f64; 3]| -> V {
+            let x = [f(b[0]), f(b[1]), f(b[2]), f(b[3])];
             [
-                s.com.0[0],
-                s.com.0[1],
-                s.com.0[2],
-                r[0][0],
-                r[0][1],
-                r[0][2],
-                r[1][0],
-                r[1][1],
-                r[1][2],
-                r[2][0],
-                r[2][1],
-                r[2][2],
-                s.linvel.0[0],
-                s.linvel.0[1],
-                s.linvel.0[2],
-                s.angvel.0[0],
-                s.angvel.0[1],
-                s.angvel.0[2],
-                s.local_com.x,
-                s.local_com.y,
-                s.local_com.z,
+                _mm256_set_pd(x[3][0], x[2][0], x[1][0], x[0][0]),
+                _mm256_set_pd(x[3][1], x[2][1], x[1][1], x[0][1]),
+                _mm256_set_pd(x[3][2], x[2][2], x[1][2], x[0][2]),
             ]
-        }
-        let (f0, f1, f2, f3) = (flat(b0), flat(b1), flat(b2), flat(b3));
-        let mut x = [_mm256_setzero_pd(); 21];
-        for k in 0..21 {
-            x[k] = _mm256_set_pd(f3[k], f2[k], f1[k], f0[k]);
-        }
+        };
         Bodies {
-            com: [x[0], x[1], x[2]],
-            rot: [[x[3], x[4], x[5]], [x[6], x[7], x[8]], [x[9], x[10], x[11]]],
-            linvel: [x[12], x[13], x[14]],
-            angvel: [x[15], x[16], x[17]],
-            local_com: [x[18], x[19], x[20]],
+            com: v(|s| s.com.0),
+            rot: [v(|s| s.rot.0[0]), v(|s| s.rot.0[1]), v(|s| s.rot.0[2])],
+            linvel: v(|s| s.linvel.0),
+            angvel: v(|s| s.angvel.0),
+            local_com: v(|s| s.local_com.to_array()),
         }
     }
 

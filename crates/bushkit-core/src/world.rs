@@ -258,6 +258,21 @@ fn is_finite4(w: &[Vector; 4]) -> bool {
     (w[0] + w[1] + w[2] + w[3]).is_finite()
 }
 
+/// The error for a body whose state `read_bodies` rejected (kept out of the hot loop).
+#[cold]
+#[inline(never)]
+fn diverged(names: &HashMap<RigidBodyHandle, String>, h: RigidBodyHandle, time: f64, finite: bool, v_cap: f64) -> CoreError {
+    CoreError::Diverged {
+        body: name_of(names, h),
+        time,
+        what: if finite {
+            format!("reached rapier's velocity cap of {v_cap} m/s (explicit instability?)")
+        } else {
+            "has a non-finite pose or velocity".into()
+        },
+    }
+}
+
 fn name_of(names: &HashMap<RigidBodyHandle, String>, h: RigidBodyHandle) -> String {
     names.get(&h).cloned().unwrap_or_else(|| format!("{h:?}"))
 }
@@ -609,40 +624,29 @@ impl World {
                 let (p, v, w) = (&state.world_from_body, state.linvel, state.angvel);
                 // One sum is finite iff every term is (an overflow to ∞ is a divergence too).
                 let sum = p.translation.element_sum() + p.rotation.to_array().iter().sum::<f64>();
-                if !(sum + v.element_sum() + w.element_sum()).is_finite() {
-                    return Err(CoreError::Diverged {
-                        body: name_of(&self.names, h),
-                        time: t,
-                        what: "has a non-finite pose or velocity".into(),
-                    });
+                let finite = (sum + v.element_sum() + w.element_sum()).is_finite();
+                if !finite || v.length_squared() >= v_warn2 {
+                    return Err(diverged(&self.names, h, t, finite, v_cap));
                 }
-                if v.length_squared() >= v_warn2 {
-                    return Err(CoreError::Diverged {
-                        body: name_of(&self.names, h),
-                        time: t,
-                        what: format!("reached rapier's velocity cap of {v_cap} m/s (explicit instability?)"),
-                    });
-                }
+                raw[i] = Some((v, w));
             }
-            if dynamic {
-                raw[i] = Some((state.linvel, state.angvel));
-            }
-            if let Some((_, m)) = self.prescribed.iter().find(|(p, _)| *p == h) {
+            if !self.prescribed.is_empty()
+                && let Some((_, m)) = self.prescribed.iter().find(|(p, _)| *p == h)
+            {
                 state = m(t);
             } else if let Some(Some((v0, w0))) = self.previous_velocity.get(i).filter(|_| half_step) {
                 state.linvel += 0.5 * (state.linvel - *v0);
                 state.angvel += 0.5 * (state.angvel - *w0);
             }
-            generic[i] = GenericState::from_state(&state);
+            generic[i].set(&state);
             if keep_states {
                 self.states[i] = state;
             }
-            slots[i] = Slot {
-                handle: Some(h),
-                wrench: Wrench::default(),
-                dynamic,
-                write: dynamic && (rb.user_force() != Vector::ZERO || rb.user_torque() != Vector::ZERO),
-            };
+            let s = &mut slots[i];
+            s.handle = Some(h);
+            s.wrench = Wrench::default();
+            s.dynamic = dynamic;
+            s.write = dynamic && (rb.user_force() != Vector::ZERO || rb.user_torque() != Vector::ZERO);
         }
         Ok(())
     }
