@@ -11,7 +11,7 @@
 //! repeated here, and the test fails until it is.
 //!
 //! The kernel evaluates only the small-rotation branch of the rotation logarithm
-//! (|θ| < 0.49 rad, where the scalar code sums a series instead of calling `atan2`). A lane
+//! (|θ| < 0.2487 rad, where the scalar code sums a series instead of calling `atan2`). A lane
 //! outside it comes out NaN and the caller evaluates that bushing in `f64`. Without AVX, and
 //! for bushings with a full K or C, everything runs in `f64`.
 
@@ -151,7 +151,7 @@ mod avx {
 
     use super::{L4, LANES, LaneBatch};
     use crate::element::GenericState;
-    use crate::math::{ATAN_SERIES_BELOW, JINV_SERIES};
+    use crate::math::{ATAN_SERIES, JINV_SERIES, SMALL_ROTATION_TAN2};
 
     type X = __m256d;
     type V = [X; 3];
@@ -294,6 +294,21 @@ mod avx {
         vadd(first, scale(ttv, beta))
     }
 
+    /// `math::poly8`: Estrin's tree for `Σ c[k]·xᵏ`, k = 0..7.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn poly8(c: &[f64], x: X) -> X {
+        let x2 = mul(x, x);
+        let x4 = mul(x2, x2);
+        let p01 = add(mul(x, splat(c[1])), splat(c[0]));
+        let p23 = add(mul(x, splat(c[3])), splat(c[2]));
+        let p45 = add(mul(x, splat(c[5])), splat(c[4]));
+        let p67 = add(mul(x, splat(c[7])), splat(c[6]));
+        let p03 = add(mul(x2, p23), p01);
+        let p47 = add(mul(x2, p67), p45);
+        add(mul(x4, p47), p03)
+    }
+
     /// The bodies `index[l]`, lane by lane.
     struct Bodies {
         com: V,
@@ -350,43 +365,29 @@ mod avx {
         };
         let d = vsub(origin_c, origin_a);
         let pos = tmul_v(&world_from_a, d);
-        // Rotation vector of R_AC: Shepperd's w-major branch and the atan series.
+        // Rotation vector of R_AC, small-rotation branch: θ = Δ·2·(atan(u)/u)/p.
         let r = tmul_m(&world_from_a, &world_from_c);
         let tr = add(add(r[0][0], r[1][1]), r[2][2]);
         let one = splat(1.0);
-        let s = mul(_mm256_sqrt_pd(add(tr, one)), splat(2.0));
-        let inv = div(one, s);
-        let w = mul(s, splat(0.25));
-        let v = [
-            mul(sub(r[2][1], r[1][2]), inv),
-            mul(sub(r[0][2], r[2][0]), inv),
-            mul(sub(r[1][0], r[0][1]), inv),
-        ];
-        let s2 = dot(v, v);
-        let w2 = mul(w, w);
-        let w_major = _mm256_and_pd(
-            _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(tr, r[0][0]), _mm256_cmp_pd::<_CMP_GE_OQ>(tr, r[1][1])),
-            _mm256_cmp_pd::<_CMP_GE_OQ>(tr, r[2][2]),
+        let p = add(tr, one);
+        let delta = [sub(r[2][1], r[1][2]), sub(r[0][2], r[2][0]), sub(r[1][0], r[0][1])];
+        let d2 = dot(delta, delta);
+        let small = _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_GT_OQ>(p, _mm256_setzero_pd()),
+            _mm256_cmp_pd::<_CMP_LT_OQ>(mul(d2, splat(1.0 / SMALL_ROTATION_TAN2)), mul(p, p)),
         );
-        let small = _mm256_cmp_pd::<_CMP_LT_OQ>(s2, mul(splat(ATAN_SERIES_BELOW), w2));
-        let u2 = div(s2, w2);
-        let mut q = splat(1.0 / 27.0);
-        for k in (0..13).rev() {
-            q = sub(splat(1.0 / (2 * k + 1) as f64), mul(u2, q));
-        }
-        let f = div(mul(q, splat(2.0)), w);
-        let f = _mm256_blendv_pd(splat(f64::NAN), f, _mm256_and_pd(w_major, small));
-        let theta = scale(v, f);
+        let inv = div(one, p);
+        let x = mul(mul(d2, inv), inv);
+        let x4 = mul(mul(x, x), mul(x, x));
+        let q = add(mul(mul(x4, x4), splat(ATAN_SERIES[8])), poly8(&ATAN_SERIES, x));
+        let factor = _mm256_blendv_pd(splat(f64::NAN), mul(mul(q, splat(2.0)), inv), small);
+        let theta = scale(delta, factor);
         // Rates.
         let vel_c = vadd(c.linvel, cross(c.angvel, arm_c));
         let vel_a = vadd(a.linvel, cross(a.angvel, arm_a));
         let pos_rate = tmul_v(&world_from_a, vsub(vsub(vel_c, vel_a), cross(a.angvel, d)));
         // β of J_l⁻¹: its series branch holds for every lane the atan branch accepted.
-        let t2 = dot(theta, theta);
-        let mut beta = splat(JINV_SERIES[7]);
-        for k in JINV_SERIES[..7].iter().rev() {
-            beta = add(mul(t2, beta), splat(*k));
-        }
+        let beta = poly8(&JINV_SERIES, dot(theta, theta));
         let theta_rate = jinv(theta, beta, tmul_v(&world_from_a, vsub(c.angvel, a.angvel)), false);
         // Force law: f = f_p − K(δ − δ₀) − C·δ̇ (diagonal K, C).
         let delta = [pos[0], pos[1], pos[2], theta[0], theta[1], theta[2]];

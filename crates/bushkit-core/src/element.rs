@@ -63,8 +63,15 @@ impl BodyState {
     }
 
     /// Centre of mass in the world.
+    #[inline]
     pub fn world_com(&self) -> Vector {
-        self.world_from_body * self.local_com
+        // The common case (body frame at the centre of mass) skips the rotation; the result is
+        // the same.
+        if self.local_com == Vector::ZERO {
+            self.world_from_body.translation
+        } else {
+            self.world_from_body * self.local_com
+        }
     }
 
     /// Velocity of a world point moving with the body.

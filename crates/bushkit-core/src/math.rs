@@ -374,13 +374,63 @@ pub fn rotation_log_half<T: Scalar>(r: &M3<T>) -> (V3<T>, T, T) {
     log_half_branching(r)
 }
 
-/// Below `s/w = 1/4` (|θ| < 0.49 rad) `θ/s = 2·atan(s/w)/s` is summed as a series.
-pub(crate) const ATAN_SERIES_BELOW: f64 = 0.0625;
+/// Rotations with `tan²(θ/2) < 1/64` (|θ| < 0.2487 rad, 14.2°) take the small-rotation branch
+/// of [`rotation_log_half`]: no square root, no `atan2`, one division.
+pub(crate) const SMALL_ROTATION_TAN2: f64 = 1.0 / 64.0;
 /// Below `|θ|² = 1/4` the `β` of `J_l⁻¹` is summed as a series (8 terms reach round-off there;
-/// the closed form loses digits to cancellation at small angles). Every rotation the
-/// [`ATAN_SERIES_BELOW`] branch accepts (|θ| < 0.49 rad) is inside it, which the batched
-/// bushing kernel relies on.
+/// the closed form loses digits to cancellation at small angles). Every small rotation
+/// ([`SMALL_ROTATION_TAN2`]) is inside it, which the batched bushing kernel relies on.
 pub(crate) const JINV_SERIES_BELOW: f64 = 0.25;
+
+/// `atan(u)/u = Σₖ (−u²)ᵏ/(2k+1)`, k = 0..8, in powers of `u²`: for `u² < 1/64` the first
+/// omitted term is below 3·10⁻¹⁸.
+pub(crate) const ATAN_SERIES: [f64; 9] = [
+    1.0,
+    -1.0 / 3.0,
+    1.0 / 5.0,
+    -1.0 / 7.0,
+    1.0 / 9.0,
+    -1.0 / 11.0,
+    1.0 / 13.0,
+    -1.0 / 15.0,
+    1.0 / 17.0,
+];
+
+/// `β(θ) = (1 − (θ/2)·cot(θ/2))/θ² = Σₙ |B₂ₙ| θ²⁽ⁿ⁻¹⁾/(2n)!` (B = Bernoulli numbers), n = 1..8,
+/// in powers of `θ²`.
+pub(crate) const JINV_SERIES: [f64; 8] = [
+    1.0 / 12.0,
+    1.0 / 720.0,
+    1.0 / 30240.0,
+    1.0 / 1209600.0,
+    1.0 / 47900160.0,
+    691.0 / 1307674368000.0,
+    1.0 / 74724249600.0,
+    3617.0 / 10670622842880000.0,
+];
+
+/// `Σ c[k]·xᵏ` for 8 coefficients by Estrin's scheme (a tree of depth 3 instead of Horner's
+/// chain of 7: shorter latency, the same accuracy for these small `x`). The batched bushing
+/// kernel evaluates the same tree.
+#[inline(always)]
+pub(crate) fn poly8<T: Scalar>(c: &[f64], x: T) -> T {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let p01 = x * c[1] + c[0];
+    let p23 = x * c[3] + c[2];
+    let p45 = x * c[5] + c[4];
+    let p67 = x * c[7] + c[6];
+    let p03 = x2 * p23 + p01;
+    let p47 = x2 * p67 + p45;
+    x4 * p47 + p03
+}
+
+/// [`ATAN_SERIES`] at `x = u²`: [`poly8`] of the first eight terms plus `c₈·x⁸`.
+#[inline(always)]
+pub(crate) fn atan_ratio_series<T: Scalar>(x: T) -> T {
+    let x4 = (x * x) * (x * x);
+    (x4 * x4) * ATAN_SERIES[8] + poly8(&ATAN_SERIES[..8], x)
+}
 
 /// The quaternion `(w, x, y, z)` of `R` from the branch of Shepperd's method where `w` is the
 /// largest component (`tr` = trace of `R`), not yet normalised.
@@ -408,38 +458,9 @@ fn inv_norm<T: Scalar>(w: T, x: T, y: T, z: T) -> T {
     }
 }
 
-/// `θ/s = 2·atan2(s, w)/s` for `s² < w²/16`: the series `atan(u)/u = Σ (−u²)ᵏ/(2k+1)` reaches
-/// round-off in 14 terms (libm's atan2 costs ~500 instructions a call, the series ~30).
-#[inline(always)]
-fn atan_ratio_series<T: Scalar>(s2: T, w2: T, w: T) -> T {
-    let u2 = s2 / w2;
-    let mut q = T::c(1.0 / 27.0);
-    for k in (0..13).rev() {
-        q = T::c(1.0 / (2 * k + 1) as f64) - u2 * q;
-    }
-    q * 2.0 / w
-}
-
-/// `β(θ) = (1 − (θ/2)·cot(θ/2))/θ² = Σₙ |B₂ₙ| θ²⁽ⁿ⁻¹⁾/(2n)!` (B = Bernoulli numbers), the
-/// first 8 terms in Horner form.
-pub(crate) const JINV_SERIES: [f64; 8] = [
-        1.0 / 12.0,
-        1.0 / 720.0,
-        1.0 / 30240.0,
-        1.0 / 1209600.0,
-        1.0 / 47900160.0,
-        691.0 / 1307674368000.0,
-        1.0 / 74724249600.0,
-    3617.0 / 10670622842880000.0,
-];
-
 #[inline(always)]
 fn jinv_beta_series<T: Scalar>(t2: T) -> T {
-    let mut q = T::c(JINV_SERIES[7]);
-    for c in JINV_SERIES[..7].iter().rev() {
-        q = t2 * q + *c;
-    }
-    q
+    poly8(&JINV_SERIES, t2)
 }
 
 #[inline(always)]
@@ -447,12 +468,25 @@ fn jinv_beta_closed<T: Scalar>(t2: T, w: T, s2: T) -> T {
     T::c(1.0) / t2 - w / (t2.sqrt() * s2.sqrt() * 2.0)
 }
 
-/// The scalar implementation of [`rotation_log_half`]: Shepperd's method picks the largest
-/// quaternion component, then `θ = v·2·atan2(s, w)/s` with `s = |v|`.
+/// The scalar implementation of [`rotation_log_half`].
+///
+/// Small rotations: with `p = 1 + tr R = 4cos²(θ/2)` and `Δ = (R₃₂−R₂₃, R₁₃−R₃₁, R₂₁−R₁₂) =
+/// 2 sin θ·n`, `u = tan(θ/2) = |Δ|/p` and `θ = Δ·2·(atan(u)/u)/p`, the ratio summed as a
+/// series in `u²`. Otherwise Shepperd's method picks the largest quaternion component and
+/// `θ = v·2·atan2(s, w)/s` with `s = |v|`.
 fn log_half_branching<T: Scalar>(r: &M3<T>) -> (V3<T>, T, T) {
     let m = &r.0;
     let tr = r.trace();
     let one = T::c(1.0);
+    let p = tr + one;
+    let delta = V3([m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]]);
+    let d2 = delta.norm2();
+    if p.re() > 0.0 && (d2 * (1.0 / SMALL_ROTATION_TAN2)).re() < (p * p).re() {
+        let inv = one / p;
+        let q = atan_ratio_series(d2 * inv * inv);
+        // cos(θ/2) = √p/2 and sin²(θ/2) = |Δ|²/(4p), for the closed form of β.
+        return (delta.scale(q * 2.0 * inv), p.sqrt() * 0.5, d2 * inv * 0.25);
+    }
     // (w, x, y, z) scaled by 4·(largest component), then normalised.
     let (w, x, y, z) = if tr.re() >= m[0][0].re() && tr.re() >= m[1][1].re() && tr.re() >= m[2][2].re() {
         quat_w_major(m, tr)
@@ -488,14 +522,8 @@ fn log_half_branching<T: Scalar>(r: &M3<T>) -> (V3<T>, T, T) {
     let inv_n = if w.re() < 0.0 { -inv_n } else { inv_n };
     let (w, v) = (w * inv_n, V3([x * inv_n, y * inv_n, z * inv_n]));
     let s2 = v.norm2();
-    let w2 = w * w;
-    let f = if s2.re() < ATAN_SERIES_BELOW * w2.re() {
-        atan_ratio_series(s2, w2, w)
-    } else {
-        let s = s2.sqrt();
-        s.atan2(w) * 2.0 / s
-    };
-    (v.scale(f), w, s2)
+    let s = s2.sqrt();
+    (v.scale(s.atan2(w) * 2.0 / s), w, s2)
 }
 
 /// `J_l⁻¹(θ) = I − ½[θ]× + β[θ]×²`, kept as `(θ, β)` and applied with cross products.

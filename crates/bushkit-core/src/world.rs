@@ -130,8 +130,8 @@ pub struct World {
     scratch: Vec<Slot>,
     /// The states the elements see, indexed like `scratch` (the batched bushings read these).
     generic: Vec<GenericState<f64>>,
-    /// `apply_forces`'s per-element wrenches `[F_a, τ_a, F_b, τ_b]`, in element order.
-    pending: Vec<[Vector; 4]>,
+    /// Batched bushings `apply_forces` redoes one at a time (reused allocation).
+    redo: Vec<usize>,
     /// The element sets compiled for `apply_forces` (rebuilt when a set or the body count changes).
     program: Option<Program>,
     stability_cache: Option<((u64, u64, u64, usize), StabilityEstimate)>,
@@ -185,6 +185,8 @@ impl<E> Entry<E> {
 /// [`LaneBatch`]es.
 struct Program {
     key: (u64, u64, u64, usize),
+    /// The body each slot must hold for the entries' slots to be right (`None`: any).
+    expected: Vec<Option<RigidBodyHandle>>,
     bushings: Vec<Entry<Bushing>>,
     springs: Vec<Entry<LinearSpring>>,
     custom: Vec<Entry<Box<dyn ForceElement>>>,
@@ -205,8 +207,8 @@ impl Program {
 
     fn compile(w: &World) -> Self {
         let bushings: Vec<_> = w.bushings.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
-        let springs = w.springs.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
-        let custom = w.custom.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
+        let springs: Vec<_> = w.springs.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
+        let custom: Vec<_> = w.custom.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
         let batched = LaneBatch::available();
         let mut lanes = Vec::new();
         let mut scalar_bushings = Vec::new();
@@ -218,18 +220,27 @@ impl Program {
         }
         // Bushings without frame rotations first, so that most batches skip the products.
         lanes.sort_by_key(|(t, ..)| t.rotations.iter().any(Option::is_some));
+        let mut expected = Vec::new();
+        let ends = bushings.iter().map(|e| (e.bodies, e.slots));
+        let ends = ends.chain(springs.iter().map(|e| (e.bodies, e.slots)));
+        let ends = ends.chain(custom.iter().map(|e| (e.bodies, e.slots)));
+        for (bodies, slots) in ends {
+            for (h, i) in bodies.into_iter().zip(slots) {
+                if expected.len() <= i {
+                    expected.resize(i + 1, None);
+                }
+                expected[i] = h;
+            }
+        }
         Self {
             key: Self::key(w),
+            expected,
             bushings,
             springs,
             custom,
             batches: lanes.chunks(LANES).map(LaneBatch::new).collect(),
             scalar_bushings,
         }
-    }
-
-    fn len(&self) -> usize {
-        self.bushings.len() + self.springs.len() + self.custom.len()
     }
 }
 
@@ -303,7 +314,7 @@ impl World {
             states: Vec::new(),
             scratch: Vec::new(),
             generic: Vec::new(),
-            pending: Vec::new(),
+            redo: Vec::new(),
             program: None,
             stability_cache: None,
         };
@@ -656,28 +667,44 @@ impl World {
     fn evaluate(&mut self, program: &Program) -> Result<(), CoreError> {
         let t = self.time;
         let (slots, generic) = (&mut self.scratch, &self.generic);
-        let pending = &mut self.pending;
-        pending.clear();
-        pending.resize(program.len(), [Vector::ZERO; 4]);
-        for e in &program.bushings {
-            check_bodies(slots, e, || self.bushings.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+        // Every slot an element uses holds the body it expects (else find the element to blame).
+        let known = program.expected.len() <= slots.len()
+            && program.expected.iter().zip(slots.iter()).all(|(e, s)| e.is_none() || *e == s.handle);
+        if !known {
+            for e in &program.bushings {
+                check_bodies(slots, e, || self.bushings.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+            }
+            for e in &program.springs {
+                check_bodies(slots, e, || self.springs.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+            }
+            for e in &program.custom {
+                check_bodies(slots, e, || self.custom.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+            }
         }
-        for e in &program.springs {
-            check_bodies(slots, e, || self.springs.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
-        }
-        for e in &program.custom {
-            check_bodies(slots, e, || self.custom.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
-        }
+        // Each wrench is added to its bodies as soon as it is known, in a fixed order (batches,
+        // then bushings one at a time, springs, custom elements); slot 0, the world, collects
+        // and is never written.
+        let add = |slots: &mut [Slot], [ia, ib]: [usize; 2], w: &[Vector; 4]| {
+            for (i, f, tq) in [(ia, w[0], w[1]), (ib, w[2], w[3])] {
+                let s = &mut slots[i];
+                s.wrench.force += f;
+                s.wrench.torque += tq;
+                s.write |= s.dynamic;
+            }
+        };
         // Batched bushings; a lane that comes out non-finite (a rotation beyond the batch's
         // branch) is redone one at a time below.
-        let mut redo = Vec::new();
+        let redo = &mut self.redo;
+        redo.clear();
         for batch in &program.batches {
             match batch.wrenches(generic) {
                 Some(w) => {
                     for (l, w) in w.iter().enumerate().take(batch.used) {
-                        pending[batch.output[l]] = *w;
-                        if !is_finite4(w) {
-                            redo.push(batch.output[l]);
+                        let i = batch.output[l];
+                        if is_finite4(w) {
+                            add(slots, program.bushings[i].slots, w);
+                        } else {
+                            redo.push(i);
                         }
                     }
                 }
@@ -688,44 +715,31 @@ impl World {
             element: name.to_string(),
             time: t,
         };
-        for i in redo.into_iter().chain(program.scalar_bushings.iter().copied()) {
+        for &i in redo.iter().chain(&program.scalar_bushings) {
             let e = &program.bushings[i];
             let Some(b) = self.bushings.get(e.handle) else { continue };
-            let w = b.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]);
-            pending[i] = w.map(|v| v.re());
-            if !is_finite4(&pending[i]) {
+            let w = b.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]).map(|v| v.re());
+            if !is_finite4(&w) {
                 return Err(fail(b.name()));
             }
+            add(slots, e.slots, &w);
         }
-        let mut out = program.bushings.len();
         for e in &program.springs {
             if let Some(s) = self.springs.get(e.handle) {
-                pending[out] = s.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]).map(|v| v.re());
-                if !is_finite4(&pending[out]) {
+                let w = s.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]).map(|v| v.re());
+                if !is_finite4(&w) {
                     return Err(fail(s.name()));
                 }
+                add(slots, e.slots, &w);
             }
-            out += 1;
         }
         for e in &program.custom {
             if let Some(c) = self.custom.get(e.handle) {
-                pending[out] = flatten(&c.wrench(&self.states[e.slots[0]], &self.states[e.slots[1]]));
-                if !is_finite4(&pending[out]) {
+                let w = flatten(&c.wrench(&self.states[e.slots[0]], &self.states[e.slots[1]]));
+                if !is_finite4(&w) {
                     return Err(fail(c.name()));
                 }
-            }
-            out += 1;
-        }
-        // Sum per body in element order (slot 0, the world, collects and is never written).
-        let all = program.bushings.iter().map(|e| e.slots);
-        let all = all.chain(program.springs.iter().map(|e| e.slots));
-        let all = all.chain(program.custom.iter().map(|e| e.slots));
-        for (w, [ia, ib]) in pending.iter().zip(all) {
-            for (i, f, tq) in [(ia, w[0], w[1]), (ib, w[2], w[3])] {
-                let s = &mut slots[i];
-                s.wrench.force += f;
-                s.wrench.torque += tq;
-                s.write |= s.dynamic;
+                add(slots, e.slots, &w);
             }
         }
         Ok(())
