@@ -18,8 +18,12 @@
 use rapier3d_f64::math::Vector;
 
 use crate::bushing::Bushing;
+use crate::spring::LinearSpring;
 use crate::element::GenericState;
 use crate::math::M3;
+
+/// The spring length below which `LinearSpring` applies no force (its direction is undefined).
+pub(crate) use crate::spring::MIN_LENGTH as MIN_SPRING_LENGTH;
 
 /// Bushings per batch (f64 lanes of a 256-bit register).
 pub(crate) const LANES: usize = 4;
@@ -115,10 +119,63 @@ impl LaneBatch {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: `kernel` is a `#[target_feature(enable = "avx")]` function, whose only
-            // requirement is that the CPU supports AVX, detected just above. This is the
-            // workspace's one `unsafe` (ADR 0004).
+            // requirement is that the CPU supports AVX, detected just above. This and the same
+            // call for springs are the workspace's only `unsafe` (ADR 0004).
             #[allow(unsafe_code)]
             return Some(unsafe { avx::kernel(self, bodies) });
+        }
+        let _ = bodies;
+        None
+    }
+}
+
+/// Up to [`LANES`] point springs, packed lane by lane (same layout rules as [`LaneBatch`]).
+#[derive(Clone, Debug)]
+pub(crate) struct SpringBatch {
+    /// Lanes in use.
+    pub used: usize,
+    /// Where each lane's wrench goes in the caller's output.
+    pub output: [usize; LANES],
+    /// Index of each lane's first body in the caller's body table.
+    pub body_a: [usize; LANES],
+    /// Index of each lane's second body.
+    pub body_b: [usize; LANES],
+    point_a: [L4; 3],
+    point_b: [L4; 3],
+    stiffness: L4,
+    damping: L4,
+    neg_free_length: L4,
+}
+
+impl SpringBatch {
+    /// Pack 1..=[`LANES`] springs: `(spring, output index, body a index, body b index)`.
+    pub fn new(items: &[(&LinearSpring, usize, usize, usize)]) -> Self {
+        let pick = |l: usize| &items[l.min(items.len().saturating_sub(1))];
+        let lanes = |f: &dyn Fn(&LinearSpring) -> f64| -> L4 { std::array::from_fn(|l| f(pick(l).0)) };
+        let v3 = |f: &dyn Fn(&LinearSpring) -> Vector| -> [L4; 3] {
+            std::array::from_fn(|i| lanes(&|t| f(t).to_array()[i]))
+        };
+        Self {
+            used: items.len(),
+            output: std::array::from_fn(|l| pick(l).1),
+            body_a: std::array::from_fn(|l| pick(l).2),
+            body_b: std::array::from_fn(|l| pick(l).3),
+            point_a: v3(&|t| t.point_a()),
+            point_b: v3(&|t| t.point_b()),
+            stiffness: lanes(&|t| t.stiffness()),
+            damping: lanes(&|t| t.damping()),
+            neg_free_length: lanes(&|t| -t.free_length()),
+        }
+    }
+
+    /// The wrenches `[F_a, τ_a, F_b, τ_b]` of every lane (see [`LaneBatch::wrenches`]); a lane
+    /// whose spring is shorter than the scalar code's minimum length comes out NaN.
+    pub fn wrenches(&self, bodies: &[GenericState<f64>]) -> Option<[[Vector; 4]; LANES]> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: as in `LaneBatch::wrenches`: AVX was detected just above.
+            #[allow(unsafe_code)]
+            return Some(unsafe { avx::spring_kernel(self, bodies) });
         }
         let _ = bodies;
         None
@@ -412,6 +469,37 @@ mod avx {
         }
         out
     }
+
+    /// The spring batch's wrenches: `LinearSpring::generic_wrench`, operation for operation.
+    #[target_feature(enable = "avx")]
+    pub(super) fn spring_kernel(b: &super::SpringBatch, bodies: &[GenericState<f64>]) -> [[Vector; 4]; LANES] {
+        let (a, c) = (gather(bodies, &b.body_a), gather(bodies, &b.body_b));
+        let p = vadd(a.com, mul_v(&a.rot, vsub(load3(&b.point_a), a.local_com)));
+        let q = vadd(c.com, mul_v(&c.rot, vsub(load3(&b.point_b), c.local_com)));
+        let d = vsub(q, p);
+        let l2 = dot(d, d);
+        let long = _mm256_cmp_pd::<_CMP_GE_OQ>(l2, splat(super::MIN_SPRING_LENGTH * super::MIN_SPRING_LENGTH));
+        let l = _mm256_sqrt_pd(l2);
+        let u = scale(d, _mm256_blendv_pd(splat(f64::NAN), div(splat(1.0), l), long));
+        let (arm_a, arm_b) = (vsub(p, a.com), vsub(q, c.com));
+        let vp = vadd(a.linvel, cross(a.angvel, arm_a));
+        let vq = vadd(c.linvel, cross(c.angvel, arm_b));
+        let rate = dot(u, vsub(vq, vp));
+        let tension = add(
+            mul(add(l, load(&b.neg_free_length)), load(&b.stiffness)),
+            mul(rate, load(&b.damping)),
+        );
+        let f_a = scale(u, tension);
+        let w = [f_a, cross(arm_a, f_a), vneg(f_a), cross(arm_b, vneg(f_a))];
+        let mut out = [[Vector::ZERO; 4]; LANES];
+        for (k, v) in w.iter().enumerate() {
+            let (x, y, z) = (lanes(v[0]), lanes(v[1]), lanes(v[2]));
+            for (l, o) in out.iter_mut().enumerate() {
+                o[k] = Vector::new(x[l], y[l], z[l]);
+            }
+        }
+        out
+    }
 }
 
 #[cfg(test)]
@@ -511,5 +599,67 @@ mod tests {
         }
         // Both kinds occurred, and most lanes are exact.
         assert!(exact > 3 * flagged && flagged > 10, "exact {exact}, flagged {flagged}");
+    }
+
+    /// The same for point springs; a spring of zero length comes out non-finite.
+    #[test]
+    fn spring_batch_matches_scalar_bitwise() {
+        use crate::LinearSpringBuilder;
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let (mut exact, mut flagged) = (0, 0);
+        for round in 0..300 {
+            let bodies: Vec<BodyState> = (0..5).map(|_| random_state(&mut rng, 1.0)).collect();
+            let generic: Vec<GenericState<f64>> = bodies.iter().map(GenericState::from_state).collect();
+            let n = 1 + round % LANES;
+            // Round 7k, lane 0: both ends at the same point of the same body (zero length).
+            let degenerate = |l: usize| round % 7 == 0 && l == 0;
+            let springs: Vec<LinearSpring> = (0..n)
+                .map(|l| {
+                    let pa = rng.vec(0.1);
+                    let pb = if degenerate(l) { pa } else { rng.vec(0.1) };
+                    LinearSpringBuilder::new(None, None)
+                        .point_a(pa)
+                        .point_b(pb)
+                        .stiffness((rng.next() + 1.5) * 1e3)
+                        .damping((rng.next() + 1.5) * 5.0)
+                        .free_length((rng.next() + 1.0) * 0.05)
+                        .build()
+                        .expect("valid spring")
+                })
+                .collect();
+            let items: Vec<_> = springs
+                .iter()
+                .enumerate()
+                .map(|(l, s)| {
+                    let (a, b) = if degenerate(l) { (0, 0) } else { (l % 5, (l + 1 + round) % 5) };
+                    (s, l, a, b)
+                })
+                .collect();
+            let Some(w) = SpringBatch::new(&items).wrenches(&generic) else {
+                eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
+                return;
+            };
+            for (l, s) in springs.iter().enumerate() {
+                let scalar = s.wrench(&bodies[items[l].2], &bodies[items[l].3]);
+                let lane = [
+                    Wrench {
+                        force: w[l][0],
+                        torque: w[l][1],
+                    },
+                    Wrench {
+                        force: w[l][2],
+                        torque: w[l][3],
+                    },
+                ];
+                if lane.iter().all(Wrench::is_finite) {
+                    assert_eq!(lane, [scalar.on_a, scalar.on_b], "round {round} lane {l}");
+                    exact += 1;
+                } else {
+                    assert!(degenerate(l), "round {round} lane {l} flagged");
+                    flagged += 1;
+                }
+            }
+        }
+        assert!(exact > 500 && flagged > 10, "exact {exact}, flagged {flagged}");
     }
 }

@@ -15,7 +15,7 @@ use crate::element::{
 use crate::error::CoreError;
 use crate::math::{Scalar, V3};
 
-const MIN_LENGTH: f64 = 1e-12;
+pub(crate) const MIN_LENGTH: f64 = 1e-12;
 
 /// A massless point-to-point spring-damper.
 #[derive(Clone, Debug, PartialEq)]

@@ -6,7 +6,7 @@ use rapier3d_f64::dynamics::{RigidBody, RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
-use crate::batch::LaneBatch;
+use crate::batch::{LaneBatch, SpringBatch};
 use crate::bushing::Bushing;
 use crate::element::{BodyState, DifferentiableElement, ForceElement, GenericState, PairWrench, Wrench};
 use crate::error::CoreError;
@@ -193,6 +193,8 @@ struct Program {
     batches: Vec<LaneBatch>,
     /// Bushings (indices into `bushings`) evaluated one at a time.
     scalar_bushings: Vec<usize>,
+    /// All springs, batched (empty without AVX).
+    spring_batches: Vec<SpringBatch>,
 }
 
 impl Program {
@@ -232,9 +234,21 @@ impl Program {
                 expected[i] = h;
             }
         }
+        let spring_batches = if batched {
+            let items: Vec<_> = springs
+                .iter()
+                .zip(w.springs.iter())
+                .enumerate()
+                .map(|(i, (e, (_, s)))| (s, i, e.slots[0], e.slots[1]))
+                .collect();
+            items.chunks(LANES).map(SpringBatch::new).collect()
+        } else {
+            Vec::new()
+        };
         Self {
             key: Self::key(w),
             expected,
+            spring_batches,
             bushings,
             springs,
             custom,
@@ -724,7 +738,28 @@ impl World {
             }
             add(slots, e.slots, &w);
         }
-        for e in &program.springs {
+        // Springs: batched, with the same fallback; all one at a time without AVX.
+        redo.clear();
+        for batch in &program.spring_batches {
+            match batch.wrenches(generic) {
+                Some(w) => {
+                    for (l, w) in w.iter().enumerate().take(batch.used) {
+                        let i = batch.output[l];
+                        if is_finite4(w) {
+                            add(slots, program.springs[i].slots, w);
+                        } else {
+                            redo.push(i);
+                        }
+                    }
+                }
+                None => redo.extend(&batch.output[..batch.used]),
+            }
+        }
+        if program.spring_batches.is_empty() {
+            redo.extend(0..program.springs.len());
+        }
+        for &i in redo.iter() {
+            let e = &program.springs[i];
             if let Some(s) = self.springs.get(e.handle) {
                 let w = s.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]).map(|v| v.re());
                 if !is_finite4(&w) {
