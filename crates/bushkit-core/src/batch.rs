@@ -50,6 +50,24 @@ pub(crate) struct LaneTerms {
 /// Four values, one per lane.
 type L4 = [f64; LANES];
 
+/// A body's state as the kernels read it, in six rows of four (one load each): centre of
+/// mass, rotation (row-major), velocity, angular velocity, local centre of mass, 3 zeros.
+pub(crate) type Flat = [[f64; 4]; 6];
+
+/// [`Flat`] of a state.
+#[inline]
+pub(crate) fn flat(g: &GenericState<f64>) -> Flat {
+    let (c, r, v, w, l) = (&g.com.0, &g.rot.0, &g.linvel.0, &g.angvel.0, g.local_com);
+    [
+        [c[0], c[1], c[2], r[0][0]],
+        [r[0][1], r[0][2], r[1][0], r[1][1]],
+        [r[1][2], r[2][0], r[2][1], r[2][2]],
+        [v[0], v[1], v[2], w[0]],
+        [w[1], w[2], l.x, l.y],
+        [l.z, 0.0, 0.0, 0.0],
+    ]
+}
+
 /// Up to [`LANES`] bushings with diagonal K and C, packed lane by lane.
 #[derive(Clone, Debug)]
 pub(crate) struct LaneBatch {
@@ -115,7 +133,7 @@ impl LaneBatch {
 
     /// The wrenches `[F_a, τ_a, F_c, τ_c]` of every lane given the states of all bodies
     /// (`bodies[i]` is the body with index `i`), or `None` if the CPU lacks AVX.
-    pub fn wrenches(&self, bodies: &[GenericState<f64>]) -> Option<[[Vector; 4]; LANES]> {
+    pub fn wrenches(&self, bodies: &[Flat]) -> Option<[[Vector; 4]; LANES]> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: `kernel` is a `#[target_feature(enable = "avx")]` function, whose only
@@ -170,7 +188,7 @@ impl SpringBatch {
 
     /// The wrenches `[F_a, τ_a, F_b, τ_b]` of every lane (see [`LaneBatch::wrenches`]); a lane
     /// whose spring is shorter than the scalar code's minimum length comes out NaN.
-    pub fn wrenches(&self, bodies: &[GenericState<f64>]) -> Option<[[Vector; 4]; LANES]> {
+    pub fn wrenches(&self, bodies: &[Flat]) -> Option<[[Vector; 4]; LANES]> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: as in `LaneBatch::wrenches`: AVX was detected just above.
@@ -206,8 +224,7 @@ mod avx {
 
     use rapier3d_f64::math::Vector;
 
-    use super::{L4, LANES, LaneBatch};
-    use crate::element::GenericState;
+    use super::{Flat, L4, LANES, LaneBatch};
     use crate::math::{ATAN_SERIES, JINV_SERIES, SMALL_ROTATION_TAN2};
 
     type X = __m256d;
@@ -248,18 +265,12 @@ mod avx {
     #[target_feature(enable = "avx")]
     #[inline]
     fn load(x: &L4) -> X {
-        _mm256_set_pd(x[3], x[2], x[1], x[0])
+        bytemuck::cast(*x)
     }
     #[target_feature(enable = "avx")]
     #[inline]
     fn lanes(x: X) -> L4 {
-        let (lo, hi) = (_mm256_extractf128_pd::<0>(x), _mm256_extractf128_pd::<1>(x));
-        [
-            _mm_cvtsd_f64(lo),
-            _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)),
-            _mm_cvtsd_f64(hi),
-            _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi)),
-        ]
+        bytemuck::cast(x)
     }
 
     #[target_feature(enable = "avx")]
@@ -375,25 +386,40 @@ mod avx {
         local_com: V,
     }
 
+    /// The bodies `$index[l]` of `$bodies` (`&[Flat]`), lane by lane: each body's six rows
+    /// (one load each), transposed four bodies at a time into one vector per number. A macro so
+    /// that it is expanded inside the kernels (a `#[target_feature]` function cannot be forced
+    /// inline, and returning 21 vectors through memory costs as much as the loads).
+    macro_rules! gather {
+        ($bodies:expr, $index:expr) => {{
+            let (bodies, index): (&[Flat], &[usize; LANES]) = ($bodies, $index);
+            let f = [&bodies[index[0]], &bodies[index[1]], &bodies[index[2]], &bodies[index[3]]];
+            let rows = |k: usize| transpose([load(&f[0][k]), load(&f[1][k]), load(&f[2][k]), load(&f[3][k])]);
+            let (x0, x1, x2, x3, x4, x5) = (rows(0), rows(1), rows(2), rows(3), rows(4), rows(5));
+            Bodies {
+                com: [x0[0], x0[1], x0[2]],
+                rot: [[x0[3], x1[0], x1[1]], [x1[2], x1[3], x2[0]], [x2[1], x2[2], x2[3]]],
+                linvel: [x3[0], x3[1], x3[2]],
+                angvel: [x3[3], x4[0], x4[1]],
+                local_com: [x4[2], x4[3], x5[0]],
+            }
+        }};
+    }
+
+    /// Rows `r[i]` of a 4×4 block → its columns.
     #[target_feature(enable = "avx")]
     #[inline]
-    fn gather(bodies: &[GenericState<f64>], index: &[usize; LANES]) -> Bodies {
-        let b = [&bodies[index[0]], &bodies[index[1]], &bodies[index[2]], &bodies[index[3]]];
-        let v = |f: fn(&GenericState<f64>) -> [f64; 3]| -> V {
-            let x = [f(b[0]), f(b[1]), f(b[2]), f(b[3])];
-            [
-                _mm256_set_pd(x[3][0], x[2][0], x[1][0], x[0][0]),
-                _mm256_set_pd(x[3][1], x[2][1], x[1][1], x[0][1]),
-                _mm256_set_pd(x[3][2], x[2][2], x[1][2], x[0][2]),
-            ]
-        };
-        Bodies {
-            com: v(|s| s.com.0),
-            rot: [v(|s| s.rot.0[0]), v(|s| s.rot.0[1]), v(|s| s.rot.0[2])],
-            linvel: v(|s| s.linvel.0),
-            angvel: v(|s| s.angvel.0),
-            local_com: v(|s| s.local_com.to_array()),
-        }
+    fn transpose(r: [X; 4]) -> [X; 4] {
+        let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+        let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+        let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+        let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+        [
+            _mm256_permute2f128_pd::<0x20>(t0, t2),
+            _mm256_permute2f128_pd::<0x20>(t1, t3),
+            _mm256_permute2f128_pd::<0x31>(t0, t2),
+            _mm256_permute2f128_pd::<0x31>(t1, t3),
+        ]
     }
 
     #[target_feature(enable = "avx")]
@@ -409,8 +435,8 @@ mod avx {
 
     /// The batch's wrenches; see the module documentation for what it must match.
     #[target_feature(enable = "avx")]
-    pub(super) fn kernel(b: &LaneBatch, bodies: &[GenericState<f64>]) -> [[Vector; 4]; LANES] {
-        let (a, c) = (gather(bodies, &b.body_a), gather(bodies, &b.body_c));
+    pub(super) fn kernel(b: &LaneBatch, bodies: &[Flat]) -> [[Vector; 4]; LANES] {
+        let (a, c) = (gather!(bodies, &b.body_a), gather!(bodies, &b.body_c));
         // Kinematics: frame origins, frame rotations, deflection.
         let arm_a = mul_v(&a.rot, vsub(load3(&b.translation_a), a.local_com));
         let arm_c = mul_v(&c.rot, vsub(load3(&b.translation_c), c.local_com));
@@ -472,8 +498,8 @@ mod avx {
 
     /// The spring batch's wrenches: `LinearSpring::generic_wrench`, operation for operation.
     #[target_feature(enable = "avx")]
-    pub(super) fn spring_kernel(b: &super::SpringBatch, bodies: &[GenericState<f64>]) -> [[Vector; 4]; LANES] {
-        let (a, c) = (gather(bodies, &b.body_a), gather(bodies, &b.body_b));
+    pub(super) fn spring_kernel(b: &super::SpringBatch, bodies: &[Flat]) -> [[Vector; 4]; LANES] {
+        let (a, c) = (gather!(bodies, &b.body_a), gather!(bodies, &b.body_b));
         let p = vadd(a.com, mul_v(&a.rot, vsub(load3(&b.point_a), a.local_com)));
         let q = vadd(c.com, mul_v(&c.rot, vsub(load3(&b.point_b), c.local_com)));
         let d = vsub(q, p);
@@ -564,7 +590,7 @@ mod tests {
             let rotated = round % 2 == 1;
             let max_angle = if round % 5 == 0 { 3.0 } else { 0.1 };
             let bodies: Vec<BodyState> = (0..5).map(|_| random_state(&mut rng, max_angle)).collect();
-            let generic: Vec<GenericState<f64>> = bodies.iter().map(GenericState::from_state).collect();
+            let generic: Vec<Flat> = bodies.iter().map(|b| flat(&GenericState::from_state(b))).collect();
             let n = 1 + round % LANES;
             let bushings: Vec<Bushing> = (0..n).map(|_| random_bushing(&mut rng, rotated)).collect();
             let items: Vec<_> = bushings
@@ -609,7 +635,7 @@ mod tests {
         let (mut exact, mut flagged) = (0, 0);
         for round in 0..300 {
             let bodies: Vec<BodyState> = (0..5).map(|_| random_state(&mut rng, 1.0)).collect();
-            let generic: Vec<GenericState<f64>> = bodies.iter().map(GenericState::from_state).collect();
+            let generic: Vec<Flat> = bodies.iter().map(|b| flat(&GenericState::from_state(b))).collect();
             let n = 1 + round % LANES;
             // Round 7k, lane 0: both ends at the same point of the same body (zero length).
             let degenerate = |l: usize| round % 7 == 0 && l == 0;

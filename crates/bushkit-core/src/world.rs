@@ -6,7 +6,7 @@ use rapier3d_f64::dynamics::{RigidBody, RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
-use crate::batch::{LaneBatch, SpringBatch};
+use crate::batch::{Flat, LaneBatch, SpringBatch, flat};
 use crate::bushing::Bushing;
 use crate::element::{BodyState, DifferentiableElement, ForceElement, GenericState, PairWrench, Wrench};
 use crate::error::CoreError;
@@ -128,8 +128,10 @@ pub struct World {
     /// `apply_forces`'s per-body buffer: entry 0 is the world, entry `i + 1` the body with raw
     /// index `i` (reused allocation).
     scratch: Vec<Slot>,
-    /// The states the elements see, indexed like `scratch` (the batched bushings read these).
+    /// The states the elements see, indexed like `scratch`.
     generic: Vec<GenericState<f64>>,
+    /// The same states as the batched kernels read them.
+    flat: Vec<Flat>,
     /// Batched bushings `apply_forces` redoes one at a time (reused allocation).
     redo: Vec<usize>,
     /// The element sets compiled for `apply_forces` (rebuilt when a set or the body count changes).
@@ -328,6 +330,7 @@ impl World {
             states: Vec::new(),
             scratch: Vec::new(),
             generic: Vec::new(),
+            flat: Vec::new(),
             redo: Vec::new(),
             program: None,
             stability_cache: None,
@@ -626,11 +629,13 @@ impl World {
         let half_step = self.options.damping_velocity == DampingVelocity::HalfStep;
         let keep_states = !self.custom.is_empty();
         let (slots, generic, raw) = (&mut self.scratch, &mut self.generic, &mut self.current_velocity);
+        let flats = &mut self.flat;
         slots.iter_mut().for_each(|s| s.handle = None);
         raw.iter_mut().for_each(|r| *r = None);
         if slots.is_empty() {
             slots.push(Slot::EMPTY);
             generic.push(GenericState::<f64>::WORLD);
+            flats.push(flat(&GenericState::<f64>::WORLD));
             self.states.push(BodyState::WORLD);
         }
         for (h, rb) in self.physics.bodies.iter() {
@@ -638,6 +643,7 @@ impl World {
             if slots.len() <= i {
                 slots.resize(i + 1, Slot::EMPTY);
                 generic.resize(i + 1, GenericState::<f64>::WORLD);
+                flats.resize(i + 1, flat(&GenericState::<f64>::WORLD));
                 self.states.resize(i + 1, BodyState::WORLD);
             }
             if raw.len() <= i {
@@ -664,6 +670,7 @@ impl World {
                 state.angvel += 0.5 * (state.angvel - *w0);
             }
             generic[i].set(&state);
+            flats[i] = flat(&generic[i]);
             if keep_states {
                 self.states[i] = state;
             }
@@ -711,7 +718,7 @@ impl World {
         let redo = &mut self.redo;
         redo.clear();
         for batch in &program.batches {
-            match batch.wrenches(generic) {
+            match batch.wrenches(&self.flat) {
                 Some(w) => {
                     for (l, w) in w.iter().enumerate().take(batch.used) {
                         let i = batch.output[l];
@@ -741,7 +748,7 @@ impl World {
         // Springs: batched, with the same fallback; all one at a time without AVX.
         redo.clear();
         for batch in &program.spring_batches {
-            match batch.wrenches(generic) {
+            match batch.wrenches(&self.flat) {
                 Some(w) => {
                     for (l, w) in w.iter().enumerate().take(batch.used) {
                         let i = batch.output[l];
@@ -821,13 +828,11 @@ impl World {
             if !rb.is_dynamic() {
                 continue;
             }
-            let (pose, v, w) = (rb.position(), rb.linvel(), rb.angvel());
-            // One sum is finite iff every term is (an overflow to ∞ is a divergence too).
-            let sum = pose.translation.element_sum()
-                + pose.rotation.to_array().iter().sum::<f64>()
-                + v.element_sum()
-                + w.element_sum();
-            if !sum.is_finite() {
+            let (v, w) = (rb.linvel(), rb.angvel());
+            // One sum is finite iff every term is (an overflow to ∞ is a divergence too). The
+            // pose was finite before the step (`read_bodies` checks it) and moved by these
+            // velocities, so they decide.
+            if !(v.element_sum() + w.element_sum()).is_finite() {
                 return Err(CoreError::Diverged {
                     body: self.name_of(hb),
                     time: self.time,
