@@ -20,7 +20,7 @@ use rapier3d_f64::math::Vector;
 use crate::bushing::Bushing;
 use crate::spring::LinearSpring;
 use crate::element::GenericState;
-use crate::math::M3;
+use crate::math::{M3, V3};
 
 /// The spring length below which `LinearSpring` applies no force (its direction is undefined).
 pub(crate) use crate::spring::MIN_LENGTH as MIN_SPRING_LENGTH;
@@ -53,6 +53,18 @@ type L4 = [f64; LANES];
 /// A body's state as the kernels read it, in six rows of four (one load each): centre of
 /// mass, rotation (row-major), velocity, angular velocity, local centre of mass, 3 zeros.
 pub(crate) type Flat = [[f64; 4]; 6];
+
+/// A state back from its [`Flat`] (the same numbers).
+#[inline]
+pub(crate) fn unflat(f: &Flat) -> GenericState<f64> {
+    GenericState {
+        com: V3([f[0][0], f[0][1], f[0][2]]),
+        rot: M3([[f[0][3], f[1][0], f[1][1]], [f[1][2], f[1][3], f[2][0]], [f[2][1], f[2][2], f[2][3]]]),
+        linvel: V3([f[3][0], f[3][1], f[3][2]]),
+        angvel: V3([f[3][3], f[4][0], f[4][1]]),
+        local_com: Vector::new(f[4][2], f[4][3], f[5][0]),
+    }
+}
 
 /// [`Flat`] of a state.
 #[inline]
@@ -131,19 +143,21 @@ impl LaneBatch {
         }
     }
 
-    /// The wrenches `[F_a, τ_a, F_c, τ_c]` of every lane given the states of all bodies
-    /// (`bodies[i]` is the body with index `i`), or `None` if the CPU lacks AVX.
-    pub fn wrenches(&self, bodies: &[Flat]) -> Option<[[Vector; 4]; LANES]> {
+    /// The wrenches `[F_a, τ_a, F_c, τ_c]` of every lane, written to `out`, given the states of
+    /// all bodies (`bodies[i]` is the body with index `i`); `false` (and nothing written) if
+    /// the CPU lacks AVX.
+    pub fn wrenches(&self, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) -> bool {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: `kernel` is a `#[target_feature(enable = "avx")]` function, whose only
             // requirement is that the CPU supports AVX, detected just above. This and the same
             // call for springs are the workspace's only `unsafe` (ADR 0004).
             #[allow(unsafe_code)]
-            return Some(unsafe { avx::kernel(self, bodies) });
+            unsafe { avx::kernel(self, bodies, out) };
+            return true;
         }
-        let _ = bodies;
-        None
+        let _ = (bodies, out);
+        false
     }
 }
 
@@ -188,15 +202,16 @@ impl SpringBatch {
 
     /// The wrenches `[F_a, τ_a, F_b, τ_b]` of every lane (see [`LaneBatch::wrenches`]); a lane
     /// whose spring is shorter than the scalar code's minimum length comes out NaN.
-    pub fn wrenches(&self, bodies: &[Flat]) -> Option<[[Vector; 4]; LANES]> {
+    pub fn wrenches(&self, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) -> bool {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: as in `LaneBatch::wrenches`: AVX was detected just above.
             #[allow(unsafe_code)]
-            return Some(unsafe { avx::spring_kernel(self, bodies) });
+            unsafe { avx::spring_kernel(self, bodies, out) };
+            return true;
         }
-        let _ = bodies;
-        None
+        let _ = (bodies, out);
+        false
     }
 }
 
@@ -362,6 +377,18 @@ mod avx {
         vadd(first, scale(ttv, beta))
     }
 
+    /// Lane `l` of the wrench vectors `w` into `out[l]`.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn scatter(w: &[V; 4], out: &mut [[Vector; 4]; LANES]) {
+        for (k, v) in w.iter().enumerate() {
+            let (x, y, z) = (lanes(v[0]), lanes(v[1]), lanes(v[2]));
+            for (l, o) in out.iter_mut().enumerate() {
+                o[k] = Vector::new(x[l], y[l], z[l]);
+            }
+        }
+    }
+
     /// `math::poly8`: Estrin's tree for `Σ c[k]·xᵏ`, k = 0..7.
     #[target_feature(enable = "avx")]
     #[inline]
@@ -435,7 +462,7 @@ mod avx {
 
     /// The batch's wrenches; see the module documentation for what it must match.
     #[target_feature(enable = "avx")]
-    pub(super) fn kernel(b: &LaneBatch, bodies: &[Flat]) -> [[Vector; 4]; LANES] {
+    pub(super) fn kernel(b: &LaneBatch, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) {
         let (a, c) = (gather!(bodies, &b.body_a), gather!(bodies, &b.body_c));
         // Kinematics: frame origins, frame rotations, deflection.
         let arm_a = mul_v(&a.rot, vsub(load3(&b.translation_a), a.local_com));
@@ -486,19 +513,12 @@ mod avx {
         let torque_c = vadd(cross(arm_c, force_on_c), couple);
         let torque_a = vneg(vadd(cross(vadd(arm_a, d), force_on_c), couple));
         let w = [vneg(force_on_c), torque_a, force_on_c, torque_c];
-        let mut out = [[Vector::ZERO; 4]; LANES];
-        for (k, v) in w.iter().enumerate() {
-            let (x, y, z) = (lanes(v[0]), lanes(v[1]), lanes(v[2]));
-            for (l, o) in out.iter_mut().enumerate() {
-                o[k] = Vector::new(x[l], y[l], z[l]);
-            }
-        }
-        out
+        scatter(&w, out);
     }
 
     /// The spring batch's wrenches: `LinearSpring::generic_wrench`, operation for operation.
     #[target_feature(enable = "avx")]
-    pub(super) fn spring_kernel(b: &super::SpringBatch, bodies: &[Flat]) -> [[Vector; 4]; LANES] {
+    pub(super) fn spring_kernel(b: &super::SpringBatch, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) {
         let (a, c) = (gather!(bodies, &b.body_a), gather!(bodies, &b.body_b));
         let p = vadd(a.com, mul_v(&a.rot, vsub(load3(&b.point_a), a.local_com)));
         let q = vadd(c.com, mul_v(&c.rot, vsub(load3(&b.point_b), c.local_com)));
@@ -517,14 +537,7 @@ mod avx {
         );
         let f_a = scale(u, tension);
         let w = [f_a, cross(arm_a, f_a), vneg(f_a), cross(arm_b, vneg(f_a))];
-        let mut out = [[Vector::ZERO; 4]; LANES];
-        for (k, v) in w.iter().enumerate() {
-            let (x, y, z) = (lanes(v[0]), lanes(v[1]), lanes(v[2]));
-            for (l, o) in out.iter_mut().enumerate() {
-                o[k] = Vector::new(x[l], y[l], z[l]);
-            }
-        }
-        out
+        scatter(&w, out);
     }
 }
 
@@ -599,10 +612,11 @@ mod tests {
                 .map(|(l, b)| (b.lane_terms().expect("diagonal"), l, l % 5, (l + 1 + round) % 5))
                 .collect();
             let batch = LaneBatch::new(&items);
-            let Some(w) = batch.wrenches(&generic) else {
+            let mut w = [[Vector::ZERO; 4]; LANES];
+            if !batch.wrenches(&generic, &mut w) {
                 eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
                 return;
-            };
+            }
             for (l, b) in bushings.iter().enumerate() {
                 let s = b.wrench(&bodies[items[l].2], &bodies[items[l].3]);
                 let lane = [
@@ -661,10 +675,11 @@ mod tests {
                     (s, l, a, b)
                 })
                 .collect();
-            let Some(w) = SpringBatch::new(&items).wrenches(&generic) else {
+            let mut w = [[Vector::ZERO; 4]; LANES];
+            if !SpringBatch::new(&items).wrenches(&generic, &mut w) {
                 eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
                 return;
-            };
+            }
             for (l, s) in springs.iter().enumerate() {
                 let scalar = s.wrench(&bodies[items[l].2], &bodies[items[l].3]);
                 let lane = [

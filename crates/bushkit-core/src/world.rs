@@ -6,7 +6,7 @@ use rapier3d_f64::dynamics::{RigidBody, RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
-use crate::batch::{Flat, LaneBatch, SpringBatch, flat};
+use crate::batch::{Flat, LaneBatch, SpringBatch, flat, unflat};
 use crate::bushing::Bushing;
 use crate::element::{BodyState, DifferentiableElement, ForceElement, GenericState, PairWrench, Wrench};
 use crate::error::CoreError;
@@ -128,9 +128,8 @@ pub struct World {
     /// `apply_forces`'s per-body buffer: entry 0 is the world, entry `i + 1` the body with raw
     /// index `i` (reused allocation).
     scratch: Vec<Slot>,
-    /// The states the elements see, indexed like `scratch`.
-    generic: Vec<GenericState<f64>>,
-    /// The same states as the batched kernels read them.
+    /// The states the elements see, indexed like `scratch`, in the batched kernels' layout
+    /// ([`unflat`] gives them back as [`GenericState`]s).
     flat: Vec<Flat>,
     /// Batched bushings `apply_forces` redoes one at a time (reused allocation).
     redo: Vec<usize>,
@@ -329,7 +328,6 @@ impl World {
             current_velocity: Vec::new(),
             states: Vec::new(),
             scratch: Vec::new(),
-            generic: Vec::new(),
             flat: Vec::new(),
             redo: Vec::new(),
             program: None,
@@ -628,13 +626,12 @@ impl World {
         let v_warn2 = (0.999 * v_cap) * (0.999 * v_cap);
         let half_step = self.options.damping_velocity == DampingVelocity::HalfStep;
         let keep_states = !self.custom.is_empty();
-        let (slots, generic, raw) = (&mut self.scratch, &mut self.generic, &mut self.current_velocity);
+        let (slots, raw) = (&mut self.scratch, &mut self.current_velocity);
         let flats = &mut self.flat;
         slots.iter_mut().for_each(|s| s.handle = None);
         raw.iter_mut().for_each(|r| *r = None);
         if slots.is_empty() {
             slots.push(Slot::EMPTY);
-            generic.push(GenericState::<f64>::WORLD);
             flats.push(flat(&GenericState::<f64>::WORLD));
             self.states.push(BodyState::WORLD);
         }
@@ -642,7 +639,6 @@ impl World {
             let i = slot_of(Some(h));
             if slots.len() <= i {
                 slots.resize(i + 1, Slot::EMPTY);
-                generic.resize(i + 1, GenericState::<f64>::WORLD);
                 flats.resize(i + 1, flat(&GenericState::<f64>::WORLD));
                 self.states.resize(i + 1, BodyState::WORLD);
             }
@@ -669,8 +665,7 @@ impl World {
                 state.linvel += 0.5 * (state.linvel - *v0);
                 state.angvel += 0.5 * (state.angvel - *w0);
             }
-            generic[i].set(&state);
-            flats[i] = flat(&generic[i]);
+            flats[i] = flat(&GenericState::from_state(&state));
             if keep_states {
                 self.states[i] = state;
             }
@@ -687,7 +682,7 @@ impl World {
     #[inline(never)]
     fn evaluate(&mut self, program: &Program) -> Result<(), CoreError> {
         let t = self.time;
-        let (slots, generic) = (&mut self.scratch, &self.generic);
+        let (slots, flats) = (&mut self.scratch, &self.flat);
         // Every slot an element uses holds the body it expects (else find the element to blame).
         let known = program.expected.len() <= slots.len()
             && program.expected.iter().zip(slots.iter()).all(|(e, s)| e.is_none() || *e == s.handle);
@@ -717,19 +712,19 @@ impl World {
         // branch) is redone one at a time below.
         let redo = &mut self.redo;
         redo.clear();
+        let mut w = [[Vector::ZERO; 4]; LANES];
         for batch in &program.batches {
-            match batch.wrenches(&self.flat) {
-                Some(w) => {
-                    for (l, w) in w.iter().enumerate().take(batch.used) {
-                        let i = batch.output[l];
-                        if is_finite4(w) {
-                            add(slots, program.bushings[i].slots, w);
-                        } else {
-                            redo.push(i);
-                        }
-                    }
+            if !batch.wrenches(flats, &mut w) {
+                redo.extend(&batch.output[..batch.used]);
+                continue;
+            }
+            for (l, w) in w.iter().enumerate().take(batch.used) {
+                let i = batch.output[l];
+                if is_finite4(w) {
+                    add(slots, program.bushings[i].slots, w);
+                } else {
+                    redo.push(i);
                 }
-                None => redo.extend(&batch.output[..batch.used]),
             }
         }
         let fail = |name: &str| CoreError::NonFiniteForce {
@@ -739,7 +734,7 @@ impl World {
         for &i in redo.iter().chain(&program.scalar_bushings) {
             let e = &program.bushings[i];
             let Some(b) = self.bushings.get(e.handle) else { continue };
-            let w = b.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]).map(|v| v.re());
+            let w = b.generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]])).map(|v| v.re());
             if !is_finite4(&w) {
                 return Err(fail(b.name()));
             }
@@ -748,18 +743,17 @@ impl World {
         // Springs: batched, with the same fallback; all one at a time without AVX.
         redo.clear();
         for batch in &program.spring_batches {
-            match batch.wrenches(&self.flat) {
-                Some(w) => {
-                    for (l, w) in w.iter().enumerate().take(batch.used) {
-                        let i = batch.output[l];
-                        if is_finite4(w) {
-                            add(slots, program.springs[i].slots, w);
-                        } else {
-                            redo.push(i);
-                        }
-                    }
+            if !batch.wrenches(flats, &mut w) {
+                redo.extend(&batch.output[..batch.used]);
+                continue;
+            }
+            for (l, w) in w.iter().enumerate().take(batch.used) {
+                let i = batch.output[l];
+                if is_finite4(w) {
+                    add(slots, program.springs[i].slots, w);
+                } else {
+                    redo.push(i);
                 }
-                None => redo.extend(&batch.output[..batch.used]),
             }
         }
         if program.spring_batches.is_empty() {
@@ -768,7 +762,7 @@ impl World {
         for &i in redo.iter() {
             let e = &program.springs[i];
             if let Some(s) = self.springs.get(e.handle) {
-                let w = s.generic_wrench(&generic[e.slots[0]], &generic[e.slots[1]]).map(|v| v.re());
+                let w = s.generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]])).map(|v| v.re());
                 if !is_finite4(&w) {
                     return Err(fail(s.name()));
                 }
