@@ -18,9 +18,9 @@
 use rapier3d_f64::math::Vector;
 
 use crate::bushing::Bushing;
-use crate::spring::LinearSpring;
 use crate::element::GenericState;
 use crate::math::{M3, V3};
+use crate::spring::LinearSpring;
 
 /// The spring length below which `LinearSpring` applies no force (its direction is undefined).
 pub(crate) use crate::spring::MIN_LENGTH as MIN_SPRING_LENGTH;
@@ -59,7 +59,11 @@ pub(crate) type Flat = [[f64; 4]; 6];
 pub(crate) fn unflat(f: &Flat) -> GenericState<f64> {
     GenericState {
         com: V3([f[0][0], f[0][1], f[0][2]]),
-        rot: M3([[f[0][3], f[1][0], f[1][1]], [f[1][2], f[1][3], f[2][0]], [f[2][1], f[2][2], f[2][3]]]),
+        rot: M3([
+            [f[0][3], f[1][0], f[1][1]],
+            [f[1][2], f[1][3], f[2][0]],
+            [f[2][1], f[2][2], f[2][3]],
+        ]),
         linvel: V3([f[3][0], f[3][1], f[3][2]]),
         angvel: V3([f[3][3], f[4][0], f[4][1]]),
         local_com: Vector::new(f[4][2], f[4][3], f[5][0]),
@@ -110,10 +114,13 @@ impl LaneBatch {
         let v3 = |f: &dyn Fn(&LaneTerms) -> Vector| -> [L4; 3] {
             std::array::from_fn(|i| lanes(&|t| f(t).to_array()[i]))
         };
-        let six = |f: &dyn Fn(&LaneTerms) -> [f64; 6]| -> [L4; 6] { std::array::from_fn(|i| lanes(&|t| f(t)[i])) };
+        let six =
+            |f: &dyn Fn(&LaneTerms) -> [f64; 6]| -> [L4; 6] { std::array::from_fn(|i| lanes(&|t| f(t)[i])) };
         let id = M3::<f64>::identity();
         let m3 = |which: usize| -> [[L4; 3]; 3] {
-            std::array::from_fn(|i| std::array::from_fn(|j| lanes(&|t| t.rotations[which].unwrap_or(id).0[i][j])))
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| lanes(&|t| t.rotations[which].unwrap_or(id).0[i][j]))
+            })
         };
         let rotated = items.iter().any(|it| it.0.rotations.iter().any(Option::is_some));
         Self {
@@ -153,7 +160,9 @@ impl LaneBatch {
             // requirement is that the CPU supports AVX, detected just above. This and the same
             // call for springs are the workspace's only `unsafe` (ADR 0004).
             #[allow(unsafe_code)]
-            unsafe { avx::kernel(self, bodies, out) };
+            unsafe {
+                avx::kernel(self, bodies, out)
+            };
             return true;
         }
         let _ = (bodies, out);
@@ -207,7 +216,9 @@ impl SpringBatch {
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: as in `LaneBatch::wrenches`: AVX was detected just above.
             #[allow(unsafe_code)]
-            unsafe { avx::spring_kernel(self, bodies, out) };
+            unsafe {
+                avx::spring_kernel(self, bodies, out)
+            };
             return true;
         }
         let _ = (bodies, out);
@@ -349,7 +360,10 @@ mod avx {
         let mut r = [[_mm256_setzero_pd(); 3]; 3];
         for i in 0..3 {
             for j in 0..3 {
-                r[i][j] = add(add(mul(a[i][0], b[0][j]), mul(a[i][1], b[1][j])), mul(a[i][2], b[2][j]));
+                r[i][j] = add(
+                    add(mul(a[i][0], b[0][j]), mul(a[i][1], b[1][j])),
+                    mul(a[i][2], b[2][j]),
+                );
             }
         }
         r
@@ -361,7 +375,10 @@ mod avx {
         let mut r = [[_mm256_setzero_pd(); 3]; 3];
         for i in 0..3 {
             for j in 0..3 {
-                r[i][j] = add(add(mul(a[0][i], b[0][j]), mul(a[1][i], b[1][j])), mul(a[2][i], b[2][j]));
+                r[i][j] = add(
+                    add(mul(a[0][i], b[0][j]), mul(a[1][i], b[1][j])),
+                    mul(a[2][i], b[2][j]),
+                );
             }
         }
         r
@@ -420,12 +437,21 @@ mod avx {
     macro_rules! gather {
         ($bodies:expr, $index:expr) => {{
             let (bodies, index): (&[Flat], &[usize; LANES]) = ($bodies, $index);
-            let f = [&bodies[index[0]], &bodies[index[1]], &bodies[index[2]], &bodies[index[3]]];
+            let f = [
+                &bodies[index[0]],
+                &bodies[index[1]],
+                &bodies[index[2]],
+                &bodies[index[3]],
+            ];
             let rows = |k: usize| transpose([load(&f[0][k]), load(&f[1][k]), load(&f[2][k]), load(&f[3][k])]);
             let (x0, x1, x2, x3, x4, x5) = (rows(0), rows(1), rows(2), rows(3), rows(4), rows(5));
             Bodies {
                 com: [x0[0], x0[1], x0[2]],
-                rot: [[x0[3], x1[0], x1[1]], [x1[2], x1[3], x2[0]], [x2[1], x2[2], x2[3]]],
+                rot: [
+                    [x0[3], x1[0], x1[1]],
+                    [x1[2], x1[3], x2[0]],
+                    [x2[1], x2[2], x2[3]],
+                ],
                 linvel: [x3[0], x3[1], x3[2]],
                 angvel: [x3[3], x4[0], x4[1]],
                 local_com: [x4[2], x4[3], x5[0]],
@@ -480,7 +506,11 @@ mod avx {
         let tr = add(add(r[0][0], r[1][1]), r[2][2]);
         let one = splat(1.0);
         let p = add(tr, one);
-        let delta = [sub(r[2][1], r[1][2]), sub(r[0][2], r[2][0]), sub(r[1][0], r[0][1])];
+        let delta = [
+            sub(r[2][1], r[1][2]),
+            sub(r[0][2], r[2][0]),
+            sub(r[1][0], r[0][1]),
+        ];
         let d2 = dot(delta, delta);
         let small = _mm256_and_pd(
             _mm256_cmp_pd::<_CMP_GT_OQ>(p, _mm256_setzero_pd()),
@@ -498,14 +528,29 @@ mod avx {
         let pos_rate = tmul_v(&world_from_a, vsub(vsub(vel_c, vel_a), cross(a.angvel, d)));
         // β of J_l⁻¹: its series branch holds for every lane the atan branch accepted.
         let beta = poly8(&JINV_SERIES, dot(theta, theta));
-        let theta_rate = jinv(theta, beta, tmul_v(&world_from_a, vsub(c.angvel, a.angvel)), false);
+        let theta_rate = jinv(
+            theta,
+            beta,
+            tmul_v(&world_from_a, vsub(c.angvel, a.angvel)),
+            false,
+        );
         // Force law: f = f_p − K(δ − δ₀) − C·δ̇ (diagonal K, C).
         let delta = [pos[0], pos[1], pos[2], theta[0], theta[1], theta[2]];
-        let rate = [pos_rate[0], pos_rate[1], pos_rate[2], theta_rate[0], theta_rate[1], theta_rate[2]];
+        let rate = [
+            pos_rate[0],
+            pos_rate[1],
+            pos_rate[2],
+            theta_rate[0],
+            theta_rate[1],
+            theta_rate[2],
+        ];
         let mut f = [_mm256_setzero_pd(); 6];
         for i in 0..6 {
             let e = add(delta[i], load(&b.neg_rest[i]));
-            f[i] = sub(sub(load(&b.preload[i]), mul(e, load(&b.k[i]))), mul(rate[i], load(&b.c[i])));
+            f[i] = sub(
+                sub(load(&b.preload[i]), mul(e, load(&b.k[i]))),
+                mul(rate[i], load(&b.c[i])),
+            );
         }
         // Wrenches on the bodies.
         let force_on_c = mul_v(&world_from_a, [f[0], f[1], f[2]]);
@@ -524,7 +569,8 @@ mod avx {
         let q = vadd(c.com, mul_v(&c.rot, vsub(load3(&b.point_b), c.local_com)));
         let d = vsub(q, p);
         let l2 = dot(d, d);
-        let long = _mm256_cmp_pd::<_CMP_GE_OQ>(l2, splat(super::MIN_SPRING_LENGTH * super::MIN_SPRING_LENGTH));
+        let long =
+            _mm256_cmp_pd::<_CMP_GE_OQ>(l2, splat(super::MIN_SPRING_LENGTH * super::MIN_SPRING_LENGTH));
         let l = _mm256_sqrt_pd(l2);
         let u = scale(d, _mm256_blendv_pd(splat(f64::NAN), div(splat(1.0), l), long));
         let (arm_a, arm_b) = (vsub(p, a.com), vsub(q, c.com));
@@ -572,7 +618,9 @@ mod tests {
             let r = if rotated { rng.rot(0.1) } else { Rotation::IDENTITY };
             Pose::from_parts(rng.vec(0.1), r)
         };
-        let d = |rng: &mut Rng, s: f64| Matrix6::from_fn(|i, j| if i == j { (rng.next() + 1.5) * s } else { 0.0 });
+        let d = |rng: &mut Rng, s: f64| {
+            Matrix6::from_fn(|i, j| if i == j { (rng.next() + 1.5) * s } else { 0.0 })
+        };
         BushingBuilder::new(None, None)
             .frame_a(pose(rng))
             .frame_c(pose(rng))
@@ -603,7 +651,10 @@ mod tests {
             let rotated = round % 2 == 1;
             let max_angle = if round % 5 == 0 { 3.0 } else { 0.1 };
             let bodies: Vec<BodyState> = (0..5).map(|_| random_state(&mut rng, max_angle)).collect();
-            let generic: Vec<Flat> = bodies.iter().map(|b| flat(&GenericState::from_state(b))).collect();
+            let generic: Vec<Flat> = bodies
+                .iter()
+                .map(|b| flat(&GenericState::from_state(b)))
+                .collect();
             let n = 1 + round % LANES;
             let bushings: Vec<Bushing> = (0..n).map(|_| random_bushing(&mut rng, rotated)).collect();
             let items: Vec<_> = bushings
@@ -638,7 +689,10 @@ mod tests {
             }
         }
         // Both kinds occurred, and most lanes are exact.
-        assert!(exact > 3 * flagged && flagged > 10, "exact {exact}, flagged {flagged}");
+        assert!(
+            exact > 3 * flagged && flagged > 10,
+            "exact {exact}, flagged {flagged}"
+        );
     }
 
     /// The same for point springs; a spring of zero length comes out non-finite.
@@ -649,7 +703,10 @@ mod tests {
         let (mut exact, mut flagged) = (0, 0);
         for round in 0..300 {
             let bodies: Vec<BodyState> = (0..5).map(|_| random_state(&mut rng, 1.0)).collect();
-            let generic: Vec<Flat> = bodies.iter().map(|b| flat(&GenericState::from_state(b))).collect();
+            let generic: Vec<Flat> = bodies
+                .iter()
+                .map(|b| flat(&GenericState::from_state(b)))
+                .collect();
             let n = 1 + round % LANES;
             // Round 7k, lane 0: both ends at the same point of the same body (zero length).
             let degenerate = |l: usize| round % 7 == 0 && l == 0;
@@ -671,7 +728,11 @@ mod tests {
                 .iter()
                 .enumerate()
                 .map(|(l, s)| {
-                    let (a, b) = if degenerate(l) { (0, 0) } else { (l % 5, (l + 1 + round) % 5) };
+                    let (a, b) = if degenerate(l) {
+                        (0, 0)
+                    } else {
+                        (l % 5, (l + 1 + round) % 5)
+                    };
                     (s, l, a, b)
                 })
                 .collect();

@@ -606,3 +606,53 @@ pub fn perturb_pose(world_from_body: &Pose, com_local: Vector, dx: Vector, dphi:
     Pose::from_parts(new_com - rot * com_local, rot)
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rapier3d_f64::math::Rotation;
+
+    fn axis(i: usize) -> Vector {
+        Vector::new(0.3 + i as f64, -0.7, 0.2 * i as f64 - 0.5).normalize()
+    }
+
+    /// `log(exp(θ))` returns θ on both branches and across the switch between them, and β
+    /// (series and closed form) matches `1/θ² − (1 + cos θ)/(2θ sin θ)`.
+    #[test]
+    fn rotation_log_and_jinv_beta_are_accurate_on_both_branches() {
+        let switch = 2.0 * (1.0f64 / 8.0).atan();
+        let angles = [
+            1e-12,
+            1e-6,
+            1e-3,
+            0.1,
+            switch * (1.0 - 1e-9),
+            switch * (1.0 + 1e-9),
+            0.3,
+            1.0,
+            2.5,
+            3.1,
+        ];
+        for (i, &angle) in angles.iter().enumerate() {
+            let n = axis(i);
+            let r = M3::<f64>::from_quat(Rotation::from_axis_angle(n, angle));
+            let (theta, w, s2) = rotation_log_half(&r);
+            let expect = n * angle;
+            let err = (theta.re() - expect).length() / angle;
+            assert!(err < 1e-14, "angle {angle}: relative error {err:e}");
+            assert!((w - (angle / 2.0).cos()).abs() < 1e-15, "angle {angle}: cos(θ/2)");
+            assert!(
+                (s2 - (angle / 2.0).sin().powi(2)).abs() < 1e-15,
+                "angle {angle}: sin²(θ/2)"
+            );
+            // (The closed form itself loses digits to cancellation below a few hundredths.)
+            if angle > 0.05 {
+                let beta = LeftJacobianInv::from_half_angle(theta, w, s2).beta;
+                let closed = 1.0 / (angle * angle) - (1.0 + angle.cos()) / (2.0 * angle * angle.sin());
+                assert!(
+                    (beta - closed).abs() < 1e-9 * closed,
+                    "angle {angle}: β {beta} vs {closed}"
+                );
+            }
+        }
+    }
+}

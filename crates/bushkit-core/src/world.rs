@@ -6,11 +6,11 @@ use rapier3d_f64::dynamics::{RigidBody, RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
+use crate::batch::LANES;
 use crate::batch::{Flat, LaneBatch, SpringBatch, flat, unflat};
 use crate::bushing::Bushing;
 use crate::element::{BodyState, DifferentiableElement, ForceElement, GenericState, PairWrench, Wrench};
 use crate::error::CoreError;
-use crate::batch::LANES;
 use crate::set::{ElementHandle, ElementSet};
 use crate::spring::LinearSpring;
 
@@ -209,7 +209,11 @@ impl Program {
     }
 
     fn compile(w: &World) -> Self {
-        let bushings: Vec<_> = w.bushings.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
+        let bushings: Vec<_> = w
+            .bushings
+            .iter()
+            .map(|(h, e)| Entry::new(h, e.bodies()))
+            .collect();
         let springs: Vec<_> = w.springs.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
         let custom: Vec<_> = w.custom.iter().map(|(h, e)| Entry::new(h, e.bodies())).collect();
         let batched = LaneBatch::available();
@@ -287,7 +291,13 @@ fn is_finite4(w: &[Vector; 4]) -> bool {
 /// The error for a body whose state `read_bodies` rejected (kept out of the hot loop).
 #[cold]
 #[inline(never)]
-fn diverged(names: &HashMap<RigidBodyHandle, String>, h: RigidBodyHandle, time: f64, finite: bool, v_cap: f64) -> CoreError {
+fn diverged(
+    names: &HashMap<RigidBodyHandle, String>,
+    h: RigidBodyHandle,
+    time: f64,
+    finite: bool,
+    v_cap: f64,
+) -> CoreError {
     CoreError::Diverged {
         body: name_of(names, h),
         time,
@@ -685,16 +695,32 @@ impl World {
         let (slots, flats) = (&mut self.scratch, &self.flat);
         // Every slot an element uses holds the body it expects (else find the element to blame).
         let known = program.expected.len() <= slots.len()
-            && program.expected.iter().zip(slots.iter()).all(|(e, s)| e.is_none() || *e == s.handle);
+            && program
+                .expected
+                .iter()
+                .zip(slots.iter())
+                .all(|(e, s)| e.is_none() || *e == s.handle);
         if !known {
             for e in &program.bushings {
-                check_bodies(slots, e, || self.bushings.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+                check_bodies(slots, e, || {
+                    self.bushings
+                        .get(e.handle)
+                        .map_or_else(String::new, |b| b.name().into())
+                })?;
             }
             for e in &program.springs {
-                check_bodies(slots, e, || self.springs.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+                check_bodies(slots, e, || {
+                    self.springs
+                        .get(e.handle)
+                        .map_or_else(String::new, |b| b.name().into())
+                })?;
             }
             for e in &program.custom {
-                check_bodies(slots, e, || self.custom.get(e.handle).map_or_else(String::new, |b| b.name().into()))?;
+                check_bodies(slots, e, || {
+                    self.custom
+                        .get(e.handle)
+                        .map_or_else(String::new, |b| b.name().into())
+                })?;
             }
         }
         // Each wrench is added to its bodies as soon as it is known, in a fixed order (batches,
@@ -733,8 +759,12 @@ impl World {
         };
         for &i in redo.iter().chain(&program.scalar_bushings) {
             let e = &program.bushings[i];
-            let Some(b) = self.bushings.get(e.handle) else { continue };
-            let w = b.generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]])).map(|v| v.re());
+            let Some(b) = self.bushings.get(e.handle) else {
+                continue;
+            };
+            let w = b
+                .generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]]))
+                .map(|v| v.re());
             if !is_finite4(&w) {
                 return Err(fail(b.name()));
             }
@@ -762,7 +792,9 @@ impl World {
         for &i in redo.iter() {
             let e = &program.springs[i];
             if let Some(s) = self.springs.get(e.handle) {
-                let w = s.generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]])).map(|v| v.re());
+                let w = s
+                    .generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]]))
+                    .map(|v| v.re());
                 if !is_finite4(&w) {
                     return Err(fail(s.name()));
                 }
