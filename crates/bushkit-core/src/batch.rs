@@ -47,6 +47,85 @@ pub(crate) struct LaneTerms {
     pub rest_offset: [f64; 6],
 }
 
+/// Which elements a batch holds: lane `l` is element `output[l]` of the caller's list, between
+/// bodies `body_a[l]` and `body_b[l]` of its body table.
+#[derive(Clone, Debug)]
+pub(crate) struct Slots {
+    /// Lanes in use (the rest repeat the last element and are ignored).
+    pub used: usize,
+    /// Element index per lane.
+    pub output: [usize; LANES],
+    /// First body per lane.
+    pub body_a: [usize; LANES],
+    /// Second body per lane.
+    pub body_b: [usize; LANES],
+}
+
+impl Slots {
+    /// Lanes for 1..=[`LANES`] `(element, body a, body b)` indices.
+    fn new(items: impl ExactSizeIterator<Item = (usize, usize, usize)>) -> Self {
+        let items: Vec<_> = items.collect();
+        let pick = |l: usize| items[l.min(items.len().saturating_sub(1))];
+        Self {
+            used: items.len(),
+            output: std::array::from_fn(|l| pick(l).0),
+            body_a: std::array::from_fn(|l| pick(l).1),
+            body_b: std::array::from_fn(|l| pick(l).2),
+        }
+    }
+    /// The element indices of the lanes in use.
+    pub fn elements(&self) -> &[usize] {
+        &self.output[..self.used]
+    }
+}
+
+/// A batch of up to [`LANES`] elements of one kind.
+pub(crate) trait Batch: Sized {
+    /// Its elements and bodies.
+    fn slots(&self) -> &Slots;
+    /// The AVX kernel that evaluates it.
+    #[cfg(target_arch = "x86_64")]
+    const KERNEL: unsafe fn(&Self, &[Flat], &mut Out);
+    /// Every lane's `[F_a, τ_a, F_b, τ_b]` (world axes, torques about the centres of mass) into
+    /// `out`, given the states of all bodies (`bodies[i]` is the body with index `i`); `false`
+    /// (nothing written) if the CPU lacks AVX.
+    fn wrenches(&self, bodies: &[Flat], out: &mut Out) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the kernels are `#[target_feature(enable = "avx")]` functions, whose only
+            // requirement is that the CPU supports AVX, detected just above. This is the
+            // workspace's only `unsafe` (ADR 0004).
+            #[allow(unsafe_code)]
+            unsafe {
+                Self::KERNEL(self, bodies, out)
+            };
+            return true;
+        }
+        let _ = (bodies, out);
+        false
+    }
+}
+
+/// The output of a kernel: `[F_a, τ_a, F_b, τ_b]` per lane.
+type Out = [[Vector; 4]; LANES];
+
+impl Batch for LaneBatch {
+    fn slots(&self) -> &Slots {
+        &self.slots
+    }
+    #[cfg(target_arch = "x86_64")]
+    const KERNEL: unsafe fn(&Self, &[Flat], &mut Out) = avx::kernel;
+}
+
+/// A lane whose spring is shorter than `LinearSpring`'s minimum length comes out NaN.
+impl Batch for SpringBatch {
+    fn slots(&self) -> &Slots {
+        &self.slots
+    }
+    #[cfg(target_arch = "x86_64")]
+    const KERNEL: unsafe fn(&Self, &[Flat], &mut Out) = avx::spring_kernel;
+}
+
 /// Four values, one per lane.
 type L4 = [f64; LANES];
 
@@ -87,14 +166,7 @@ pub(crate) fn flat(g: &GenericState<f64>) -> Flat {
 /// Up to [`LANES`] bushings with diagonal K and C, packed lane by lane.
 #[derive(Clone, Debug)]
 pub(crate) struct LaneBatch {
-    /// Lanes in use (the rest repeat the last bushing and are ignored).
-    pub used: usize,
-    /// Where each lane's wrench goes in the caller's output.
-    pub output: [usize; LANES],
-    /// Index of each lane's first body in the caller's body table.
-    pub body_a: [usize; LANES],
-    /// Index of each lane's second body.
-    pub body_c: [usize; LANES],
+    slots: Slots,
     translation_a: [L4; 3],
     translation_c: [L4; 3],
     /// `R_aA` and `R_cC` per lane (the identity where a bushing has none); `None` when no
@@ -124,10 +196,7 @@ impl LaneBatch {
         };
         let rotated = items.iter().any(|it| it.0.rotations.iter().any(Option::is_some));
         Self {
-            used: items.len(),
-            output: std::array::from_fn(|l| pick(l).1),
-            body_a: std::array::from_fn(|l| pick(l).2),
-            body_c: std::array::from_fn(|l| pick(l).3),
+            slots: Slots::new(items.iter().map(|it| (it.1, it.2, it.3))),
             translation_a: v3(&|t| t.translation_a),
             translation_c: v3(&|t| t.translation_c),
             rotations: rotated.then(|| [m3(0), m3(1)]),
@@ -149,38 +218,12 @@ impl LaneBatch {
             false
         }
     }
-
-    /// The wrenches `[F_a, τ_a, F_c, τ_c]` of every lane, written to `out`, given the states of
-    /// all bodies (`bodies[i]` is the body with index `i`); `false` (and nothing written) if
-    /// the CPU lacks AVX.
-    pub fn wrenches(&self, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: `kernel` is a `#[target_feature(enable = "avx")]` function, whose only
-            // requirement is that the CPU supports AVX, detected just above. This and the same
-            // call for springs are the workspace's only `unsafe` (ADR 0004).
-            #[allow(unsafe_code)]
-            unsafe {
-                avx::kernel(self, bodies, out)
-            };
-            return true;
-        }
-        let _ = (bodies, out);
-        false
-    }
 }
 
 /// Up to [`LANES`] point springs, packed lane by lane (same layout rules as [`LaneBatch`]).
 #[derive(Clone, Debug)]
 pub(crate) struct SpringBatch {
-    /// Lanes in use.
-    pub used: usize,
-    /// Where each lane's wrench goes in the caller's output.
-    pub output: [usize; LANES],
-    /// Index of each lane's first body in the caller's body table.
-    pub body_a: [usize; LANES],
-    /// Index of each lane's second body.
-    pub body_b: [usize; LANES],
+    slots: Slots,
     point_a: [L4; 3],
     point_b: [L4; 3],
     stiffness: L4,
@@ -197,32 +240,13 @@ impl SpringBatch {
             std::array::from_fn(|i| lanes(&|t| f(t).to_array()[i]))
         };
         Self {
-            used: items.len(),
-            output: std::array::from_fn(|l| pick(l).1),
-            body_a: std::array::from_fn(|l| pick(l).2),
-            body_b: std::array::from_fn(|l| pick(l).3),
+            slots: Slots::new(items.iter().map(|it| (it.1, it.2, it.3))),
             point_a: v3(&|t| t.point_a()),
             point_b: v3(&|t| t.point_b()),
             stiffness: lanes(&|t| t.stiffness()),
             damping: lanes(&|t| t.damping()),
             neg_free_length: lanes(&|t| -t.free_length()),
         }
-    }
-
-    /// The wrenches `[F_a, τ_a, F_b, τ_b]` of every lane (see [`LaneBatch::wrenches`]); a lane
-    /// whose spring is shorter than the scalar code's minimum length comes out NaN.
-    pub fn wrenches(&self, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: as in `LaneBatch::wrenches`: AVX was detected just above.
-            #[allow(unsafe_code)]
-            unsafe {
-                avx::spring_kernel(self, bodies, out)
-            };
-            return true;
-        }
-        let _ = (bodies, out);
-        false
     }
 }
 
@@ -489,7 +513,7 @@ mod avx {
     /// The batch's wrenches; see the module documentation for what it must match.
     #[target_feature(enable = "avx")]
     pub(super) fn kernel(b: &LaneBatch, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) {
-        let (a, c) = (gather!(bodies, &b.body_a), gather!(bodies, &b.body_c));
+        let (a, c) = (gather!(bodies, &b.slots.body_a), gather!(bodies, &b.slots.body_b));
         // Kinematics: frame origins, frame rotations, deflection.
         let arm_a = mul_v(&a.rot, vsub(load3(&b.translation_a), a.local_com));
         let arm_c = mul_v(&c.rot, vsub(load3(&b.translation_c), c.local_com));
@@ -564,7 +588,7 @@ mod avx {
     /// The spring batch's wrenches: `LinearSpring::generic_wrench`, operation for operation.
     #[target_feature(enable = "avx")]
     pub(super) fn spring_kernel(b: &super::SpringBatch, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) {
-        let (a, c) = (gather!(bodies, &b.body_a), gather!(bodies, &b.body_b));
+        let (a, c) = (gather!(bodies, &b.slots.body_a), gather!(bodies, &b.slots.body_b));
         let p = vadd(a.com, mul_v(&a.rot, vsub(load3(&b.point_a), a.local_com)));
         let q = vadd(c.com, mul_v(&c.rot, vsub(load3(&b.point_b), c.local_com)));
         let d = vsub(q, p);
@@ -591,26 +615,23 @@ mod avx {
 mod tests {
     use super::*;
     use crate::element::{BodyState, ForceElement};
+    use crate::testing::Rng;
     use crate::{BushingBuilder, Wrench};
     use nalgebra::Matrix6;
     use rapier3d_f64::math::{Pose, Rotation};
 
-    /// A small deterministic generator (xorshift) for reproducible random states.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-        fn vec(&mut self, s: f64) -> Vector {
-            Vector::new(self.next() * s, self.next() * s, self.next() * s)
-        }
-        fn rot(&mut self, max_angle: f64) -> Rotation {
-            let axis = self.vec(1.0).normalize_or(Vector::X);
-            Rotation::from_axis_angle(axis, self.next().abs() * max_angle)
-        }
+    /// `[F_a, τ_a, F_b, τ_b]` as two wrenches.
+    fn as_wrenches(w: &[Vector; 4]) -> [Wrench; 2] {
+        [
+            Wrench {
+                force: w[0],
+                torque: w[1],
+            },
+            Wrench {
+                force: w[2],
+                torque: w[3],
+            },
+        ]
     }
 
     fn random_bushing(rng: &mut Rng, rotated: bool) -> Bushing {
@@ -619,15 +640,15 @@ mod tests {
             Pose::from_parts(rng.vec(0.1), r)
         };
         let d = |rng: &mut Rng, s: f64| {
-            Matrix6::from_fn(|i, j| if i == j { (rng.next() + 1.5) * s } else { 0.0 })
+            Matrix6::from_fn(|i, j| if i == j { (rng.uniform() + 1.5) * s } else { 0.0 })
         };
         BushingBuilder::new(None, None)
             .frame_a(pose(rng))
             .frame_c(pose(rng))
             .stiffness(d(rng, 1e4))
             .damping(d(rng, 10.0))
-            .preload(std::array::from_fn(|_| rng.next()))
-            .rest_offset(std::array::from_fn(|_| rng.next() * 0.01))
+            .preload(std::array::from_fn(|_| rng.uniform()))
+            .rest_offset(std::array::from_fn(|_| rng.uniform() * 0.01))
             .build()
             .expect("valid bushing")
     }
@@ -670,16 +691,7 @@ mod tests {
             }
             for (l, b) in bushings.iter().enumerate() {
                 let s = b.wrench(&bodies[items[l].2], &bodies[items[l].3]);
-                let lane = [
-                    Wrench {
-                        force: w[l][0],
-                        torque: w[l][1],
-                    },
-                    Wrench {
-                        force: w[l][2],
-                        torque: w[l][3],
-                    },
-                ];
+                let lane = as_wrenches(&w[l]);
                 if lane.iter().all(Wrench::is_finite) {
                     assert_eq!(lane, [s.on_a, s.on_b], "round {round} lane {l}");
                     exact += 1;
@@ -717,9 +729,9 @@ mod tests {
                     LinearSpringBuilder::new(None, None)
                         .point_a(pa)
                         .point_b(pb)
-                        .stiffness((rng.next() + 1.5) * 1e3)
-                        .damping((rng.next() + 1.5) * 5.0)
-                        .free_length((rng.next() + 1.0) * 0.05)
+                        .stiffness((rng.uniform() + 1.5) * 1e3)
+                        .damping((rng.uniform() + 1.5) * 5.0)
+                        .free_length((rng.uniform() + 1.0) * 0.05)
                         .build()
                         .expect("valid spring")
                 })
@@ -743,16 +755,7 @@ mod tests {
             }
             for (l, s) in springs.iter().enumerate() {
                 let scalar = s.wrench(&bodies[items[l].2], &bodies[items[l].3]);
-                let lane = [
-                    Wrench {
-                        force: w[l][0],
-                        torque: w[l][1],
-                    },
-                    Wrench {
-                        force: w[l][2],
-                        torque: w[l][3],
-                    },
-                ];
+                let lane = as_wrenches(&w[l]);
                 if lane.iter().all(Wrench::is_finite) {
                     assert_eq!(lane, [scalar.on_a, scalar.on_b], "round {round} lane {l}");
                     exact += 1;

@@ -15,6 +15,8 @@ pub mod error;
 pub mod math;
 pub mod set;
 pub mod spring;
+#[doc(hidden)]
+pub mod testing;
 pub mod world;
 
 pub use bushing::{Bushing, BushingBuilder, Deflection, check_spd};

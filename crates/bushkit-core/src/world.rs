@@ -7,7 +7,7 @@ use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
 use crate::batch::LANES;
-use crate::batch::{Flat, LaneBatch, SpringBatch, flat, unflat};
+use crate::batch::{Batch, Flat, LaneBatch, SpringBatch, flat, unflat};
 use crate::bushing::Bushing;
 use crate::element::{BodyState, DifferentiableElement, ForceElement, GenericState, PairWrench, Wrench};
 use crate::error::CoreError;
@@ -263,19 +263,89 @@ impl Program {
     }
 }
 
-/// `Err(UnknownBody)` unless both of the element's bodies are in the slot table.
-fn check_bodies<E>(slots: &[Slot], e: &Entry<E>, name: impl Fn() -> String) -> Result<(), CoreError> {
-    for (k, which) in [(0, "first body"), (1, "second body")] {
-        let known = match e.bodies[k] {
-            None => true,
-            Some(h) => slots.get(e.slots[k]).is_some_and(|s| s.handle == Some(h)),
-        };
-        if !known {
-            return Err(CoreError::UnknownBody {
-                element: name(),
-                which: which.to_string(),
+/// `Err(UnknownBody)` naming the first element of `set` whose bodies are not in the slot table.
+fn check_set<E: ForceElement>(
+    slots: &[Slot],
+    entries: &[Entry<E>],
+    set: &ElementSet<E>,
+) -> Result<(), CoreError> {
+    for e in entries {
+        for (k, which) in [(0, "first body"), (1, "second body")] {
+            let known = match e.bodies[k] {
+                None => true,
+                Some(h) => slots.get(e.slots[k]).is_some_and(|s| s.handle == Some(h)),
+            };
+            if !known {
+                return Err(CoreError::UnknownBody {
+                    element: set
+                        .get(e.handle)
+                        .map_or_else(String::new, |x| x.name().to_string()),
+                    which: which.to_string(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Add `[F_a, τ_a, F_b, τ_b]` to the two bodies' sums.
+fn add_wrench(slots: &mut [Slot], [ia, ib]: [usize; 2], w: &[Vector; 4]) {
+    for (i, f, tq) in [(ia, w[0], w[1]), (ib, w[2], w[3])] {
+        let s = &mut slots[i];
+        s.wrench.force += f;
+        s.wrench.torque += tq;
+        s.write |= s.dynamic;
+    }
+}
+
+/// Run the batches, adding each finite lane's wrench to its bodies and listing the other lanes
+/// (all of them without AVX) in `redo`.
+fn run_batches<B: Batch, E>(
+    batches: &[B],
+    entries: &[Entry<E>],
+    flats: &[Flat],
+    slots: &mut [Slot],
+    redo: &mut Vec<usize>,
+) {
+    let mut w = [[Vector::ZERO; 4]; LANES];
+    for batch in batches {
+        let lanes = batch.slots().elements();
+        if !batch.wrenches(flats, &mut w) {
+            redo.extend(lanes);
+            continue;
+        }
+        for (w, &i) in w.iter().zip(lanes) {
+            if is_finite4(w) {
+                add_wrench(slots, entries[i].slots, w);
+            } else {
+                redo.push(i);
+            }
+        }
+    }
+}
+
+/// Evaluate the elements `which` of `set` one at a time in `f64`.
+fn run_scalar<E: DifferentiableElement + ForceElement>(
+    set: &ElementSet<E>,
+    entries: &[Entry<E>],
+    which: &[usize],
+    flats: &[Flat],
+    slots: &mut [Slot],
+    time: f64,
+) -> Result<(), CoreError> {
+    for &i in which {
+        let e = &entries[i];
+        let Some(x) = set.get(e.handle) else { continue };
+        let w = x
+            .generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]]))
+            .map(|v| v.re());
+        if !is_finite4(&w) {
+            return Err(CoreError::NonFiniteForce {
+                element: x.name().to_string(),
+                time,
             });
         }
+        add_wrench(slots, e.slots, &w);
     }
     Ok(())
 }
@@ -701,113 +771,35 @@ impl World {
                 .zip(slots.iter())
                 .all(|(e, s)| e.is_none() || *e == s.handle);
         if !known {
-            for e in &program.bushings {
-                check_bodies(slots, e, || {
-                    self.bushings
-                        .get(e.handle)
-                        .map_or_else(String::new, |b| b.name().into())
-                })?;
-            }
-            for e in &program.springs {
-                check_bodies(slots, e, || {
-                    self.springs
-                        .get(e.handle)
-                        .map_or_else(String::new, |b| b.name().into())
-                })?;
-            }
-            for e in &program.custom {
-                check_bodies(slots, e, || {
-                    self.custom
-                        .get(e.handle)
-                        .map_or_else(String::new, |b| b.name().into())
-                })?;
-            }
+            check_set(slots, &program.bushings, &self.bushings)?;
+            check_set(slots, &program.springs, &self.springs)?;
+            check_set(slots, &program.custom, &self.custom)?;
         }
         // Each wrench is added to its bodies as soon as it is known, in a fixed order (batches,
-        // then bushings one at a time, springs, custom elements); slot 0, the world, collects
-        // and is never written.
-        let add = |slots: &mut [Slot], [ia, ib]: [usize; 2], w: &[Vector; 4]| {
-            for (i, f, tq) in [(ia, w[0], w[1]), (ib, w[2], w[3])] {
-                let s = &mut slots[i];
-                s.wrench.force += f;
-                s.wrench.torque += tq;
-                s.write |= s.dynamic;
-            }
-        };
-        // Batched bushings; a lane that comes out non-finite (a rotation beyond the batch's
-        // branch) is redone one at a time below.
+        // then bushings one at a time, springs likewise, custom elements); slot 0, the world,
+        // collects and is never written. A batched lane that comes out non-finite (a rotation
+        // beyond the kernel's branch, a spring of zero length) is redone one at a time.
         let redo = &mut self.redo;
         redo.clear();
-        let mut w = [[Vector::ZERO; 4]; LANES];
-        for batch in &program.batches {
-            if !batch.wrenches(flats, &mut w) {
-                redo.extend(&batch.output[..batch.used]);
-                continue;
-            }
-            for (l, w) in w.iter().enumerate().take(batch.used) {
-                let i = batch.output[l];
-                if is_finite4(w) {
-                    add(slots, program.bushings[i].slots, w);
-                } else {
-                    redo.push(i);
-                }
-            }
-        }
-        let fail = |name: &str| CoreError::NonFiniteForce {
-            element: name.to_string(),
-            time: t,
-        };
-        for &i in redo.iter().chain(&program.scalar_bushings) {
-            let e = &program.bushings[i];
-            let Some(b) = self.bushings.get(e.handle) else {
-                continue;
-            };
-            let w = b
-                .generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]]))
-                .map(|v| v.re());
-            if !is_finite4(&w) {
-                return Err(fail(b.name()));
-            }
-            add(slots, e.slots, &w);
-        }
-        // Springs: batched, with the same fallback; all one at a time without AVX.
+        run_batches(&program.batches, &program.bushings, flats, slots, redo);
+        redo.extend(&program.scalar_bushings);
+        run_scalar(&self.bushings, &program.bushings, redo, flats, slots, t)?;
         redo.clear();
-        for batch in &program.spring_batches {
-            if !batch.wrenches(flats, &mut w) {
-                redo.extend(&batch.output[..batch.used]);
-                continue;
-            }
-            for (l, w) in w.iter().enumerate().take(batch.used) {
-                let i = batch.output[l];
-                if is_finite4(w) {
-                    add(slots, program.springs[i].slots, w);
-                } else {
-                    redo.push(i);
-                }
-            }
-        }
+        run_batches(&program.spring_batches, &program.springs, flats, slots, redo);
         if program.spring_batches.is_empty() {
             redo.extend(0..program.springs.len());
         }
-        for &i in redo.iter() {
-            let e = &program.springs[i];
-            if let Some(s) = self.springs.get(e.handle) {
-                let w = s
-                    .generic_wrench(&unflat(&flats[e.slots[0]]), &unflat(&flats[e.slots[1]]))
-                    .map(|v| v.re());
-                if !is_finite4(&w) {
-                    return Err(fail(s.name()));
-                }
-                add(slots, e.slots, &w);
-            }
-        }
+        run_scalar(&self.springs, &program.springs, redo, flats, slots, t)?;
         for e in &program.custom {
             if let Some(c) = self.custom.get(e.handle) {
                 let w = flatten(&c.wrench(&self.states[e.slots[0]], &self.states[e.slots[1]]));
                 if !is_finite4(&w) {
-                    return Err(fail(c.name()));
+                    return Err(CoreError::NonFiniteForce {
+                        element: c.name().to_string(),
+                        time: t,
+                    });
                 }
-                add(slots, e.slots, &w);
+                add_wrench(slots, e.slots, &w);
             }
         }
         Ok(())

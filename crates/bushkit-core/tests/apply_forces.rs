@@ -2,31 +2,12 @@
 //! exactly the sum of its elements' wrenches as `ForceElement::wrench` gives them one by one.
 
 use bushkit_core::rapier::prelude::*;
+use bushkit_core::testing::Rng;
 use bushkit_core::{
     BodyState, BushingBuilder, ForceElement, LinearSpringBuilder, PairJacobians, PairWrench, StiffnessBound,
     World, WorldOptions, Wrench,
 };
 use nalgebra::Matrix6;
-
-/// A reproducible generator (xorshift) in [-1, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn vec(&mut self, s: f64) -> Vector {
-        Vector::new(self.next() * s, self.next() * s, self.next() * s)
-    }
-    fn rot(&mut self, max_angle: f64) -> Rotation {
-        Rotation::from_axis_angle(
-            self.vec(1.0).normalize_or(Vector::X),
-            self.next().abs() * max_angle,
-        )
-    }
-}
 
 /// A constant pull between two bodies' origins: a custom element.
 struct Pull {
@@ -108,7 +89,7 @@ fn random_world(seed: u64) -> World {
         bodies.push(h);
     }
     let diag = |rng: &mut Rng, s: f64| {
-        Matrix6::from_diagonal(&std::array::from_fn::<f64, 6, _>(|_| (rng.next() + 1.5) * s).into())
+        Matrix6::from_diagonal(&std::array::from_fn::<f64, 6, _>(|_| (rng.uniform() + 1.5) * s).into())
     };
     for i in 0..bodies.len() - 1 {
         let (a, c) = (bodies[i], bodies[i + 1]);
@@ -141,8 +122,8 @@ fn random_world(seed: u64) -> World {
             .frame_c(fc)
             .stiffness(k)
             .damping(diag(&mut rng, 10.0))
-            .preload(std::array::from_fn(|_| rng.next()))
-            .rest_offset(std::array::from_fn(|_| rng.next() * 0.01))
+            .preload(std::array::from_fn(|_| rng.uniform()))
+            .rest_offset(std::array::from_fn(|_| rng.uniform() * 0.01))
             .build()
             .expect("valid bushing");
         w.bushings.insert(b);

@@ -42,16 +42,5 @@ pub fn single_body(
     (w, h)
 }
 
-/// Tiny deterministic generator (xorshift) for property tests.
-pub struct Rng(pub u64);
-impl Rng {
-    pub fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    pub fn vec(&mut self, s: f64) -> Vector {
-        v(self.uniform() * s, self.uniform() * s, self.uniform() * s)
-    }
-}
+#[allow(unused_imports)]
+pub use bushkit_core::testing::Rng;
