@@ -1,19 +1,22 @@
-//! Bushings evaluated four at a time with AVX.
+//! Bushings and point springs evaluated four at a time with AVX (ADR 0004).
 //!
-//! [`World::apply_forces`](crate::World::apply_forces) spends most of its time in bushings. On
-//! x86-64 CPUs with AVX (detected at run time) bushings with diagonal K and C are evaluated
-//! [`LANES`] at a time in 256-bit registers by [`LaneBatch::wrenches`]: a transcription of the
-//! scalar `f64` evaluation (`bushing.rs`, `kinematics` and `bushing_wrench`) that performs the same
-//! IEEE operations in the same order (no fused multiply-add), so that every lane is bit-identical
-//! to [`Bushing::wrench`](crate::ForceElement::wrench) — the test `batch_matches_scalar_bitwise`
-//! asserts it on random states, frames and parameters. The scalar code stays the one source
-//! of the physics (its dual-number evaluation gives the Jacobians); a change there must be
-//! repeated here, and the test fails until it is.
+//! [`World::apply_forces`](crate::World::apply_forces) spends most of its time in elements. On
+//! x86-64 CPUs with AVX (detected at run time) bushings with diagonal K and C ([`LaneBatch`]) and
+//! point springs ([`SpringBatch`]) are evaluated [`LANES`] at a time in 256-bit registers by
+//! [`Batch::wrenches`]: transcriptions of the scalar `f64` evaluation (`bushing.rs`:
+//! `kinematics` and `bushing_wrench`; `spring.rs`: `generic_wrench`) that perform the same IEEE
+//! operations in the same order (no fused multiply-add), so that every lane is bit-identical to
+//! [`ForceElement::wrench`](crate::ForceElement::wrench) — the tests
+//! `batch_matches_scalar_bitwise` and `spring_batch_matches_scalar_bitwise` assert it on random
+//! states, frames and parameters. The scalar code stays the one source of the physics (its
+//! dual-number evaluation gives the Jacobians); a change there must be repeated here, and the
+//! tests fail until it is.
 //!
-//! The kernel evaluates only the small-rotation branch of the rotation logarithm
-//! (|θ| < 0.2487 rad, where the scalar code sums a series instead of calling `atan2`). A lane
-//! outside it comes out NaN and the caller evaluates that bushing in `f64`. Without AVX, and
-//! for bushings with a full K or C, everything runs in `f64`.
+//! The bushing kernel evaluates only the small-rotation branch of the rotation logarithm
+//! (|θ| < 0.2487 rad, where the scalar code sums a series instead of calling `atan2`), and the
+//! spring kernel only springs longer than `LinearSpring`'s minimum length. Other lanes come out
+//! NaN and the caller evaluates them in `f64`. Without AVX, and for bushings with a full K or C,
+//! everything runs in `f64`.
 
 use rapier3d_f64::math::Vector;
 
