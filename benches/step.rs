@@ -30,9 +30,9 @@ const DT_S: f64 = 1e-4;
 const CHAIN: usize = 26;
 /// Side bodies, attached to chain bodies 1..=7 (L5 up to T11).
 const SIDE: usize = 7;
-/// Height of one chain segment [m].
+/// Height of one chain segment \[m\].
 const SEGMENT_M: f64 = 0.03;
-/// Forward offset of a side body from its chain body [m].
+/// Forward offset of a side body from its chain body \[m\].
 const SIDE_OFFSET_M: f64 = 0.08;
 /// Steps taken before timing (0.5 s).
 const SETTLE_STEPS: usize = 5000;

@@ -29,7 +29,7 @@ use bushkit::core::{BushingBuilder, BushingHandle, DampingVelocity, World, World
 const MASS_KG: f64 = 2.0;
 /// Principal moments of inertia about the centre of mass, which is at the bushing's frame C [kg·m²].
 const INERTIA_KG_M2: [f64; 3] = [0.02, 0.03, 0.05];
-/// Target undamped natural frequency of each axis (x, y, z, rx, ry, rz) [Hz].
+/// Target undamped natural frequency of each axis (x, y, z, rx, ry, rz) \[Hz\].
 const FREQ_HZ: [f64; 6] = [6.0, 8.0, 10.0, 3.0, 4.0, 5.0];
 /// Damping ratio of the damped runs.
 const ZETA: f64 = 0.05;
@@ -110,7 +110,7 @@ fn simulate(axis: usize, zeta: f64, damping_velocity: DampingVelocity, cycles: f
     Ok(history)
 }
 
-/// Frequency from upward zero crossings (linearly interpolated) [Hz].
+/// Frequency from upward zero crossings (linearly interpolated) \[Hz\].
 fn frequency_hz(history: &[f64]) -> Result<f64> {
     let mut times = Vec::new();
     for i in 1..history.len() {

@@ -42,15 +42,15 @@ use bushkit::modal::{
 use bushkit::plot::{CurvePlot, Series};
 use bushkit_urdf::{Imported, JointKind, JointSpec, import_urdf_file};
 
-/// Simulation time step [s] (the stiffest bushing, the wrist, is 35 Hz: ω·dt ≈ 0.02).
+/// Simulation time step \[s\] (the stiffest bushing, the wrist, is 35 Hz: ω·dt ≈ 0.02).
 const DT_S: f64 = 1e-4;
-/// Time at rest after the robot is placed at its equilibrium, before the tap [s].
+/// Time at rest after the robot is placed at its equilibrium, before the tap \[s\].
 const SETTLE_S: f64 = 0.3;
 /// Tap impulse on the turret [N·s]: about 0.05 m/s on the 9.3 kg that the isolators carry.
 const TAP_N_S: f64 = 0.5;
-/// The record is decimated to this rate for the DFT [Hz].
+/// The record is decimated to this rate for the DFT \[Hz\].
 const DFT_RATE_HZ: f64 = 1000.0;
-/// DFT search band [Hz].
+/// DFT search band \[Hz\].
 const DFT_BAND_HZ: (f64, f64) = (2.0, 100.0);
 /// Stiffness of the locked directions of a joint in the linear model [N/m, N·m/rad].
 const WELD_N_M: f64 = 1e8;
@@ -109,7 +109,7 @@ pub struct Tap {
     pub name: &'static str,
     /// Impulse direction (unit, world axes).
     pub direction: [f64; 3],
-    /// Point of application, relative to the turret's centre of mass at rest [m].
+    /// Point of application, relative to the turret's centre of mass at rest \[m\].
     pub offset: [f64; 3],
     /// The measured channel of the turret: its velocity along this axis.
     pub channel: Axis,
@@ -149,9 +149,9 @@ pub const TAPS: [Tap; 4] = [
 pub struct ModeRow {
     /// 1-based.
     pub index: usize,
-    /// Undamped natural frequency [Hz].
+    /// Undamped natural frequency \[Hz\].
     pub freq_hz: f64,
-    /// Damped natural frequency of the state-space eigenvalue nearest to it [Hz].
+    /// Damped natural frequency of the state-space eigenvalue nearest to it \[Hz\].
     pub damped_freq_hz: f64,
     /// Modal damping ratio.
     pub damping_ratio: f64,
@@ -168,11 +168,11 @@ pub struct ModeRow {
 pub struct TapResult {
     /// The tap.
     pub tap: Tap,
-    /// DFT peak of the simulated free response [Hz].
+    /// DFT peak of the simulated free response \[Hz\].
     pub sim_freq_hz: f64,
-    /// The linear mode predicted to dominate that response (1-based) and its frequency [Hz].
+    /// The linear mode predicted to dominate that response (1-based) and its frequency \[Hz\].
     pub mode: usize,
-    /// Its undamped natural frequency [Hz] (the velocity DFT of one damped mode peaks there).
+    /// Its undamped natural frequency \[Hz\] (the velocity DFT of one damped mode peaks there).
     pub linear_freq_hz: f64,
     /// `sim / linear − 1`.
     pub rel_error: f64,
@@ -189,11 +189,11 @@ pub struct RobotReport {
     pub warnings: Vec<String>,
     /// Bodies, bushings, joints, colliders of the simulated robot.
     pub counts: (usize, usize, usize, usize),
-    /// Mass carried by the isolators [kg] and by the floor [kg].
+    /// Mass carried by the isolators \[kg\] and by the floor \[kg\].
     pub masses: (f64, f64),
     /// Lowest modes (the locked-joint weld modes in the kHz are left out).
     pub modes: Vec<ModeRow>,
-    /// The same lowest frequencies with rigid joints (the arm one rigid assembly) [Hz].
+    /// The same lowest frequencies with rigid joints (the arm one rigid assembly) \[Hz\].
     pub rigid_arm_freqs_hz: Vec<f64>,
     /// Taps.
     pub taps: Vec<TapResult>,
@@ -423,7 +423,7 @@ fn dft_peak(record: &[(f64, f64)]) -> (f64, Vec<(f64, f64)>) {
     (0.5 * (lo + hi), spectrum)
 }
 
-/// Normal force of the floor on the plate [N], from the last step's contact impulses.
+/// Normal force of the floor on the plate \[N\], from the last step's contact impulses.
 fn floor_force(world: &World, plate: RigidBodyHandle) -> f64 {
     let ground = world.ground();
     let parent = |c| world.physics.colliders.get(c).and_then(|c| c.parent());

@@ -49,11 +49,11 @@ const RIGID_SEAT: [(&str, f64); 4] = [
     ("seat/backrest_k_scale", 1e6),
     ("back_contact_k_scale", 0.0),
 ];
-/// Exposure duration for A(8) [s].
+/// Exposure duration for A(8) \[s\].
 const EXPOSURE_SECS: f64 = 8.0 * 3600.0;
 /// Sine amplitude of the time-domain points [m/s²] (the paper's 1.15 m/s², the A(8) limit value).
 const TIME_AMPLITUDE: f64 = 1.15;
-/// Frequencies of the time-domain points (full mode) [Hz].
+/// Frequencies of the time-domain points (full mode) \[Hz\].
 const TIME_FREQS_HZ: [f64; 5] = [1.0, 1.5, 2.0, 4.0, 8.0];
 
 /// One basicentric axis of ISO 2631-1 (Figure 1) and the model axis it is.
@@ -93,7 +93,7 @@ const ISO_AXES: [IsoAxis; 3] = [
 /// The floor spectrum of one axis: a band-limited random vibration shaped by one vehicle mode.
 #[derive(Clone, Copy, Debug)]
 struct FloorAxis {
-    /// Frequency of the vehicle mode that dominates the axis [Hz].
+    /// Frequency of the vehicle mode that dominates the axis \[Hz\].
     peak_hz: f64,
     /// Its damping ratio.
     zeta: f64,

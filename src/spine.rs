@@ -64,7 +64,7 @@ pub struct Channel {
 pub struct SpineReport {
     /// Number of bodies, bushings, springs.
     pub counts: (usize, usize, usize),
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub total_mass: f64,
     /// Modes (linearized without gravity at the given posture).
     pub modes: Vec<Mode>,
@@ -74,7 +74,7 @@ pub struct SpineReport {
     pub gravity_study: String,
     /// Lateral x, vertical y, fore-aft z.
     pub channels: Vec<Channel>,
-    /// Wall times [s]: modal analysis, linear response, time domain.
+    /// Wall times \[s\]: modal analysis, linear response, time domain.
     pub timings: (f64, f64, f64),
 }
 
@@ -96,9 +96,9 @@ pub mod paper {
         ("secondary vertical bending", 6.8, None),
         ("axial translation", 15.7, None),
     ];
-    /// Vertical TR peaks [Hz] (paper §5), the highest at 5.0 Hz.
+    /// Vertical TR peaks \[Hz\] (paper §5), the highest at 5.0 Hz.
     pub const VERTICAL_PEAKS: [f64; 6] = [2.0, 3.0, 5.0, 7.0, 10.5, 15.5];
-    /// Kitazaki & Griffin's first vertical peaks as the paper quotes them [Hz].
+    /// Kitazaki & Griffin's first vertical peaks as the paper quotes them \[Hz\].
     pub const KG_VERTICAL_PEAKS: [f64; 3] = [1.5, 2.8, 5.0];
 }
 

@@ -94,7 +94,7 @@ pub struct ParameterSpec {
 /// Which mode a modal target means.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModeSelector {
-    /// Pick, at the start, the mode nearest this frequency among those that pass the filters [Hz].
+    /// Pick, at the start, the mode nearest this frequency among those that pass the filters \[Hz\].
     pub near_hz: f64,
     /// Required kind (`torsion`, `sagittal_bending`, …), checked at the end too.
     pub kind: Option<ModeKind>,
@@ -103,7 +103,7 @@ pub struct ModeSelector {
     /// Required effective modal mass fraction (0..1) in a direction, e.g. `(y, 0.05)`.
     #[serde(default)]
     pub min_eff_mass: Option<(Axis, f64)>,
-    /// Only modes in this band [Hz].
+    /// Only modes in this band \[Hz\].
     #[serde(default)]
     pub window_hz: Option<(f64, f64)>,
     /// Pick the mode with the largest effective mass in this direction (the paper's "most
@@ -122,16 +122,16 @@ pub struct PeakSpec {
     pub output: String,
     /// Channel (input and output).
     pub channel: Axis,
-    /// Search window [Hz].
+    /// Search window \[Hz\].
     pub window_hz: (f64, f64),
 }
 
 /// What a target measures.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum TargetKind {
-    /// Natural frequency of a tracked mode [Hz].
+    /// Natural frequency of a tracked mode \[Hz\].
     ModeFrequency(ModeSelector),
-    /// Frequency of the highest transmissibility peak in a window [Hz].
+    /// Frequency of the highest transmissibility peak in a window \[Hz\].
     PeakFrequency(PeakSpec),
     /// Amplitude of that peak [-].
     PeakAmplitude(PeakSpec),
@@ -164,7 +164,7 @@ pub struct CalibrationSpec {
     pub gravity: bool,
     /// Levenberg–Marquardt iteration limit.
     pub max_iterations: usize,
-    /// Frequency grid for peak search [Hz] (peaks are then refined by golden-section search).
+    /// Frequency grid for peak search \[Hz\] (peaks are then refined by golden-section search).
     pub freq_grid_hz: Vec<f64>,
 }
 

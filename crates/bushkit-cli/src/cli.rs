@@ -340,7 +340,7 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value_t = Method::Linear)]
     pub method: Method,
 
-    /// Frequencies [Hz]: start:stop:step (inclusive) or f1,f2,... [default: 0.5:20:0.5]
+    /// Frequencies \[Hz\]: start:stop:step (inclusive) or f1,f2,... [default: 0.5:20:0.5]
     #[arg(long, value_name = "LIST")]
     pub freqs: Option<String>,
 

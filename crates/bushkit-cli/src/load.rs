@@ -53,7 +53,7 @@ pub fn input_body(model: &Model, name: &str) -> Result<String> {
 pub struct OutputSite {
     /// Body name.
     pub body: String,
-    /// Point in the body frame [m], when it is not the centre of mass.
+    /// Point in the body frame \[m\], when it is not the centre of mass.
     pub point: Option<[f64; 3]>,
 }
 

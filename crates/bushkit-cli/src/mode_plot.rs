@@ -11,7 +11,7 @@ use bushkit_plot::{Link, Node, Skeleton, View, write_views_svg};
 
 /// Largest displacement of a drawn mode shape, as a fraction of the model's height.
 const DISPLAY_FRACTION: f64 = 0.1;
-/// Figure size [px].
+/// Figure size \[px\].
 const SIZE: (u32, u32) = (1100, 620);
 
 /// The undeformed skeleton, and for each of its nodes the free body it stands for (index into

@@ -34,9 +34,9 @@ pub(crate) const LANES: usize = 4;
 /// One bushing's constants, as a lane of a [`LaneBatch`] holds them.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LaneTerms {
-    /// Frame A's origin in body a [m].
+    /// Frame A's origin in body a \[m\].
     pub translation_a: Vector,
-    /// Frame C's origin in body c [m].
+    /// Frame C's origin in body c \[m\].
     pub translation_c: Vector,
     /// `R_aA`, `R_cC` (`None` = identity).
     pub rotations: [Option<M3<f64>>; 2],

@@ -173,7 +173,7 @@ impl<const N: usize> GenericState<Dual<N>> {
 /// Force and torque on a body, world axes; the torque is about the body's centre of mass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Wrench {
-    /// Force [N].
+    /// Force \[N\].
     pub force: Vector,
     /// Torque about the centre of mass [N·m].
     pub torque: Vector,
@@ -250,14 +250,14 @@ pub trait ForceElement: Send + Sync {
     fn bodies(&self) -> [Option<RigidBodyHandle>; 2];
     /// Wrenches on both bodies at the given states.
     fn wrench(&self, a: &BodyState, b: &BodyState) -> PairWrench;
-    /// Stored elastic potential energy [J].
+    /// Stored elastic potential energy \[J\].
     fn potential_energy(&self, a: &BodyState, b: &BodyState) -> f64;
-    /// Power dissipated by damping [W] (≥ 0).
+    /// Power dissipated by damping \[W\] (≥ 0).
     fn dissipated_power(&self, a: &BodyState, b: &BodyState) -> f64;
     /// Exact Jacobians of [`ForceElement::wrench`].
     fn jacobians(&self, a: &BodyState, b: &BodyState) -> PairJacobians;
     /// Stiffness bound for the stable time-step estimate, and the lever arms from each body's
-    /// centre of mass to the element's attachment point [m].
+    /// centre of mass to the element's attachment point \[m\].
     fn stiffness_bound(&self, a: &BodyState, b: &BodyState) -> (StiffnessBound, [f64; 2]);
     /// World positions where the element attaches to each body (a bushing's frame origins, a
     /// spring's end points) — for plots, reports and reference points.

@@ -27,9 +27,9 @@ pub enum CoreError {
          (ω_max ≈ {omega_max:.1} rad/s); use a smaller dt or WorldOptions::time_step = TimeStepPolicy::Substep"
     )]
     TimeStepTooLarge {
-        /// Requested step [s].
+        /// Requested step \[s\].
         dt: f64,
-        /// Estimated stable step [s].
+        /// Estimated stable step \[s\].
         limit: f64,
         /// Estimated largest angular frequency [rad/s].
         omega_max: f64,
@@ -43,7 +43,7 @@ pub enum CoreError {
     Diverged {
         /// Body name.
         body: String,
-        /// Simulation time [s].
+        /// Simulation time \[s\].
         time: f64,
         /// What was seen.
         what: String,
@@ -53,7 +53,7 @@ pub enum CoreError {
     NonFiniteForce {
         /// Element name.
         element: String,
-        /// Simulation time [s].
+        /// Simulation time \[s\].
         time: f64,
     },
     /// Bad world options.

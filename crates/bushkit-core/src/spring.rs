@@ -35,11 +35,11 @@ impl LinearSpring {
     pub fn name(&self) -> &str {
         &self.name
     }
-    /// Point P in body a's frame [m].
+    /// Point P in body a's frame \[m\].
     pub fn point_a(&self) -> Vector {
         self.point_a
     }
-    /// Point Q in body b's frame [m].
+    /// Point Q in body b's frame \[m\].
     pub fn point_b(&self) -> Vector {
         self.point_b
     }
@@ -51,7 +51,7 @@ impl LinearSpring {
     pub fn damping(&self) -> f64 {
         self.damping
     }
-    /// L₀ [m].
+    /// L₀ \[m\].
     pub fn free_length(&self) -> f64 {
         self.free_length
     }
@@ -181,12 +181,12 @@ impl LinearSpringBuilder {
         self.s.name = name.into();
         self
     }
-    /// P in body a's frame [m].
+    /// P in body a's frame \[m\].
     pub fn point_a(mut self, p: Vector) -> Self {
         self.s.point_a = p;
         self
     }
-    /// Q in body b's frame [m].
+    /// Q in body b's frame \[m\].
     pub fn point_b(mut self, p: Vector) -> Self {
         self.s.point_b = p;
         self
@@ -201,7 +201,7 @@ impl LinearSpringBuilder {
         self.s.damping = c;
         self
     }
-    /// L₀ [m] (≥ 0).
+    /// L₀ \[m\] (≥ 0).
     pub fn free_length(mut self, l: f64) -> Self {
         self.s.free_length = l;
         self

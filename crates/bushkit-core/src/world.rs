@@ -41,7 +41,7 @@ pub enum TimeStepPolicy {
 /// Options of a [`World`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorldOptions {
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
     /// Gravity [m/s²], world axes.
     pub gravity: Vector,
@@ -88,7 +88,7 @@ pub type Prescribed = Box<dyn Fn(f64) -> BodyState + Send + Sync>;
 pub struct StabilityEstimate {
     /// Estimated largest angular frequency [rad/s] (an upper bound by Gershgorin's theorem).
     pub omega_max: f64,
-    /// Critical time step for symplectic Euler with explicit damping [s].
+    /// Critical time step for symplectic Euler with explicit damping \[s\].
     pub critical_dt: f64,
     /// The element that dominates.
     pub element: String,
@@ -426,7 +426,7 @@ impl World {
     pub fn options(&self) -> &WorldOptions {
         &self.options
     }
-    /// Change the time step [s].
+    /// Change the time step \[s\].
     pub fn set_dt(&mut self, dt: f64) {
         self.options.dt = dt;
     }
@@ -439,7 +439,7 @@ impl World {
     pub fn set_time_step_policy(&mut self, p: TimeStepPolicy) {
         self.options.time_step = p;
     }
-    /// Simulation time [s].
+    /// Simulation time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -896,7 +896,7 @@ impl World {
     }
 }
 
-/// Energy of a world [J] and the power its dampers dissipate [W].
+/// Energy of a world \[J\] and the power its dampers dissipate \[W\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Energy {
     /// Kinetic energy of dynamic bodies.

@@ -44,7 +44,7 @@ fn simulate(axis: usize, c: [f64; 6], cycles: f64) -> (Vec<f64>, f64) {
     (xs, dt)
 }
 
-/// Upward zero crossings, linearly interpolated [s].
+/// Upward zero crossings, linearly interpolated \[s\].
 fn crossings(xs: &[f64], dt: f64) -> Vec<f64> {
     let mut t = Vec::new();
     for i in 1..xs.len() {

@@ -26,7 +26,7 @@ fn worst_error(weighting: Weighting, sample_rate_hz: f64, top_hz: f64) -> (f64, 
     worst
 }
 
-/// (sample rate [Hz], top frequency [Hz], documented bound on the relative error).
+/// (sample rate \[Hz\], top frequency \[Hz\], documented bound on the relative error).
 const GENERAL: &[(f64, f64, f64)] = &[
     (1000.0, 50.0, 0.006),
     (1000.0, 80.0, 0.015),

@@ -16,7 +16,7 @@
 
 use bushkit_iso2631::Weighting;
 
-/// (nominal frequency [Hz], factor ×1000). ISO 2631-1:1997 Table 3, Wk column.
+/// (nominal frequency \[Hz\], factor ×1000). ISO 2631-1:1997 Table 3, Wk column.
 #[rustfmt::skip]
 const WK: &[(f64, f64)] = &[
     (0.1, 31.2), (0.125, 48.6), (0.16, 79.0), (0.2, 121.0), (0.25, 182.0), (0.315, 263.0),

@@ -21,7 +21,7 @@ pub enum ModalError {
     NoEquilibrium {
         /// Iterations done.
         iterations: usize,
-        /// Final residual norm (∞-norm of forces [N] and torques [N·m]).
+        /// Final residual norm (∞-norm of forces \[N\] and torques [N·m]).
         residual: f64,
         /// Tolerance.
         tolerance: f64,

@@ -57,7 +57,7 @@ pub struct BodyInfo {
     pub name: String,
     /// rapier handle.
     pub handle: RigidBodyHandle,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
     /// Inertia about the centre of mass, world axes [kg·m²].
     pub inertia: [[f64; 3]; 3],
@@ -126,7 +126,7 @@ impl LinearModel {
     pub fn n_base(&self) -> usize {
         self.k_base.ncols()
     }
-    /// Total mass of the free bodies [kg].
+    /// Total mass of the free bodies \[kg\].
     pub fn free_mass(&self) -> f64 {
         self.bodies
             .iter()

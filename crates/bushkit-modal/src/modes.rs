@@ -69,7 +69,7 @@ impl ModeKind {
 pub struct Mode {
     /// 1-based index in ascending frequency.
     pub index: usize,
-    /// Natural frequency [Hz].
+    /// Natural frequency \[Hz\].
     pub freq_hz: f64,
     /// ω² [rad²/s²].
     pub omega2: f64,
@@ -511,7 +511,7 @@ fn classify_region(lin: &LinearModel, phi: &DVector<f64>, regions: &[&'static st
 }
 
 /// The largest stable step of bushkit's explicit scheme for this linear model, from its modes:
-/// `min_r (2/ω_r)(√(1+4ζ_r²) − 2ζ_r)` with modal damping ratios ζ_r = φᵀCφ/(2ω_r) [s].
+/// `min_r (2/ω_r)(√(1+4ζ_r²) − 2ζ_r)` with modal damping ratios ζ_r = φᵀCφ/(2ω_r) \[s\].
 ///
 /// That is the limit of symplectic Euler with the default half-step damping velocity
 /// (`DampingVelocity::HalfStep`: the unstable mode alternates sign each step, so the extrapolated
@@ -533,9 +533,9 @@ pub fn critical_time_step(modes: &Modes) -> f64 {
 /// A damped mode from the state-space eigenproblem.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct DampedMode {
-    /// Damped natural frequency |Im λ|/2π [Hz].
+    /// Damped natural frequency |Im λ|/2π \[Hz\].
     pub damped_freq_hz: f64,
-    /// Undamped-equivalent frequency |λ|/2π [Hz].
+    /// Undamped-equivalent frequency |λ|/2π \[Hz\].
     pub freq_hz: f64,
     /// Damping ratio −Re λ/|λ|.
     pub damping_ratio: f64,

@@ -26,21 +26,21 @@ pub enum SweepError {
     /// The time step cannot resolve the frequency.
     #[error("{freq_hz} Hz is not resolved by dt = {dt:.3e} s (fewer than 20 steps per period)")]
     Unresolved {
-        /// Frequency [Hz].
+        /// Frequency \[Hz\].
         freq_hz: f64,
-        /// Step [s].
+        /// Step \[s\].
         dt: f64,
     },
     /// The dynamic stiffness is singular (undamped resonance hit exactly).
     #[error("dynamic stiffness is singular at {freq_hz} Hz")]
     Singular {
-        /// Frequency [Hz].
+        /// Frequency \[Hz\].
         freq_hz: f64,
     },
     /// The time-domain run diverged.
     #[error("time-domain run at {freq_hz} Hz failed: {reason}")]
     Diverged {
-        /// Frequency [Hz].
+        /// Frequency \[Hz\].
         freq_hz: f64,
         /// What the simulator reported.
         reason: String,

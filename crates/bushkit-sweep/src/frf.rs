@@ -17,7 +17,7 @@ use crate::error::SweepError;
 pub struct OutputPoint {
     /// Index of the body in [`LinearModel::bodies`].
     pub body: usize,
-    /// Point offset from the body's centre of mass, world axes [m] (zero: the COM).
+    /// Point offset from the body's centre of mass, world axes \[m\] (zero: the COM).
     pub offset: [f64; 3],
 }
 
@@ -180,7 +180,7 @@ impl<'a> LinearResponse<'a> {
             .collect())
     }
 
-    /// The full 6×6 channel matrix T[out][in] at each frequency.
+    /// The full 6×6 channel matrix `T[out][in]` at each frequency.
     pub fn channel_matrix(
         &self,
         input: usize,
@@ -207,7 +207,7 @@ impl<'a> LinearResponse<'a> {
     }
 
     /// Driving-point apparent mass along a translational channel: the force the base exerts on
-    /// the assembly over the base acceleration, `M(ω) = Σᵢ mᵢ·Tᵢ(ω)` [kg] (momentum balance of the
+    /// the assembly over the base acceleration, `M(ω) = Σᵢ mᵢ·Tᵢ(ω)` \[kg\] (momentum balance of the
     /// free bodies; internal element forces cancel).
     pub fn apparent_mass(
         &self,

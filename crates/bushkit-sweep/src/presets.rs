@@ -16,7 +16,7 @@ pub struct PaperPreset {
     pub output: String,
     /// Amplitude [m/s²].
     pub amplitude: f64,
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub freqs_hz: Vec<f64>,
     /// Channels swept.
     pub channels: Vec<Axis>,
@@ -34,7 +34,7 @@ impl Default for PaperPreset {
     }
 }
 
-/// Parse `start:stop:step` (inclusive) or `f1,f2,...` [Hz].
+/// Parse `start:stop:step` (inclusive) or `f1,f2,...` \[Hz\].
 pub fn parse_freqs(s: &str) -> Result<Vec<f64>, SweepError> {
     let bad = || SweepError::BadFrequencyList(s.to_string());
     let parts: Vec<&str> = s.split(':').collect();

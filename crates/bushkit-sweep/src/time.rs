@@ -65,9 +65,9 @@ pub struct TimeSweepSpec {
     pub output_channel: Axis,
     /// Input acceleration amplitude [m/s² or rad/s²] (> 0).
     pub amplitude: f64,
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub freqs_hz: Vec<f64>,
-    /// Fixed time step [s]; `None`: from the stability estimate.
+    /// Fixed time step \[s\]; `None`: from the stability estimate.
     pub dt: Option<f64>,
     /// Fraction of the critical step (from the linear model's modes) used when `dt` is `None`.
     pub dt_safety: f64,
@@ -117,19 +117,19 @@ impl TimeSweepSpec {
 /// One frequency of a time-domain sweep.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct TimePoint {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub freq_hz: f64,
     /// The paper's eq. 4: max |a_out| over the last period / input amplitude.
     pub tr: f64,
     /// First-harmonic amplitude ratio (least squares over the last whole period).
     pub tr_harmonic: f64,
-    /// Phase of the output's first harmonic relative to the input [deg].
+    /// Phase of the output's first harmonic relative to the input \[deg\].
     pub phase_deg: f64,
     /// Periods simulated.
     pub periods: usize,
     /// Steady state reached within `max_periods`.
     pub converged: bool,
-    /// Time step used [s].
+    /// Time step used \[s\].
     pub dt: f64,
 }
 
