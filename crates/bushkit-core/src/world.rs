@@ -188,6 +188,8 @@ struct Program {
     key: (u64, u64, u64, usize),
     /// The body each slot must hold for the entries' slots to be right (`None`: any).
     expected: Vec<Option<RigidBodyHandle>>,
+    /// Some slot is claimed for two different handles (see `compile`).
+    conflict: bool,
     bushings: Vec<Entry<Bushing>>,
     springs: Vec<Entry<LinearSpring>>,
     custom: Vec<Entry<Box<dyn ForceElement>>>,
@@ -231,12 +233,16 @@ impl Program {
         let ends = bushings.iter().map(|e| (e.bodies, e.slots));
         let ends = ends.chain(springs.iter().map(|e| (e.bodies, e.slots)));
         let ends = ends.chain(custom.iter().map(|e| (e.bodies, e.slots)));
+        // Two elements naming different handles for one slot (a removed body's index reused):
+        // one of them is stale, so every step checks element by element and reports it.
+        let mut conflict = false;
         for (bodies, slots) in ends {
             for (h, i) in bodies.into_iter().zip(slots) {
                 if expected.len() <= i {
                     expected.resize(i + 1, None);
                 }
-                expected[i] = h;
+                conflict |= h.is_some() && expected[i].is_some_and(|e| Some(e) != h);
+                expected[i] = h.or(expected[i]);
             }
         }
         let spring_batches = if batched {
@@ -253,6 +259,7 @@ impl Program {
         Self {
             key: Self::key(w),
             expected,
+            conflict,
             spring_batches,
             bushings,
             springs,
@@ -764,7 +771,8 @@ impl World {
         let t = self.time;
         let (slots, flats) = (&mut self.scratch, &self.flat);
         // Every slot an element uses holds the body it expects (else find the element to blame).
-        let known = program.expected.len() <= slots.len()
+        let known = !program.conflict
+            && program.expected.len() <= slots.len()
             && program
                 .expected
                 .iter()

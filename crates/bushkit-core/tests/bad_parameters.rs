@@ -55,6 +55,42 @@ fn unknown_body_is_an_error_naming_the_element() {
     assert!(m.contains("mount") && m.contains("not in the world"), "{m}");
 }
 
+/// A body removed and another inserted in its place (rapier reuses the index with a new
+/// generation): the bushing still naming the removed body is reported, even while a new
+/// element uses the new body in the same slot.
+#[test]
+fn stale_handle_in_a_reused_slot_is_an_error_naming_the_element() {
+    let (mut w, h) = single_body(1.0, v(0.1, 0.1, 0.1), [10.0; 6], [0.0; 6], 1e-3);
+    w.step().expect("first step");
+    assert!(w.physics.remove_body(h).is_some());
+    let newcomer = w
+        .insert_body(
+            "newcomer",
+            RigidBodyBuilder::dynamic().additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                1.0,
+                v(0.1, 0.1, 0.1),
+            )),
+        )
+        .expect("insert");
+    assert_eq!(
+        newcomer.into_raw_parts().0,
+        h.into_raw_parts().0,
+        "rapier reused the index"
+    );
+    let b = BushingBuilder::new(Some(w.ground()), Some(newcomer))
+        .name("new-mount")
+        .stiffness(nalgebra::Matrix6::from_diagonal(&[10.0; 6].into()))
+        .build()
+        .expect("valid bushing");
+    w.bushings.insert(b);
+    let m = msg(w.step());
+    assert!(
+        m.contains("mount") && !m.contains("new-mount") && m.contains("not in the world"),
+        "{m}"
+    );
+}
+
 #[test]
 fn dt_above_the_stable_limit_is_an_error_naming_the_element() {
     // ω = √(1e6/0.01) = 1e4 rad/s: explicit stepping needs dt < 2e-4 s.
