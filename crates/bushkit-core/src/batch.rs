@@ -623,18 +623,45 @@ mod tests {
     use nalgebra::Matrix6;
     use rapier3d_f64::math::{Pose, Rotation};
 
-    /// `[F_a, τ_a, F_b, τ_b]` as two wrenches.
-    fn as_wrenches(w: &[Vector; 4]) -> [Wrench; 2] {
-        [
-            Wrench {
-                force: w[0],
-                torque: w[1],
-            },
-            Wrench {
-                force: w[2],
-                torque: w[3],
-            },
-        ]
+    /// Run `batch` and compare each lane with `elements[l].wrench` on the bodies `pairs[l]`:
+    /// a finite lane must equal it exactly. Per lane, whether it was finite; `None` (after
+    /// saying so) on a CPU without AVX, where the kernels are neither used nor testable.
+    fn compare<B: Batch, E: ForceElement>(
+        batch: &B,
+        elements: &[E],
+        pairs: &[(usize, usize)],
+        bodies: &[BodyState],
+        flats: &[Flat],
+    ) -> Option<Vec<bool>> {
+        let mut w = [[Vector::ZERO; 4]; LANES];
+        if !batch.wrenches(flats, &mut w) {
+            eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
+            return None;
+        }
+        let finite = elements
+            .iter()
+            .zip(pairs)
+            .zip(&w)
+            .enumerate()
+            .map(|(l, ((e, &(a, b)), w))| {
+                let s = e.wrench(&bodies[a], &bodies[b]);
+                let lane = [
+                    Wrench {
+                        force: w[0],
+                        torque: w[1],
+                    },
+                    Wrench {
+                        force: w[2],
+                        torque: w[3],
+                    },
+                ];
+                let finite = lane.iter().all(Wrench::is_finite);
+                if finite {
+                    assert_eq!(lane, [s.on_a, s.on_b], "lane {l}");
+                }
+                finite
+            });
+        Some(finite.collect())
     }
 
     fn random_bushing(rng: &mut Rng, rotated: bool) -> Bushing {
@@ -686,22 +713,12 @@ mod tests {
                 .enumerate()
                 .map(|(l, b)| (b.lane_terms().expect("diagonal"), l, l % 5, (l + 1 + round) % 5))
                 .collect();
-            let batch = LaneBatch::new(&items);
-            let mut w = [[Vector::ZERO; 4]; LANES];
-            if !batch.wrenches(&generic, &mut w) {
-                eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
+            let pairs: Vec<_> = items.iter().map(|it| (it.2, it.3)).collect();
+            let Some(finite) = compare(&LaneBatch::new(&items), &bushings, &pairs, &bodies, &generic) else {
                 return;
-            }
-            for (l, b) in bushings.iter().enumerate() {
-                let s = b.wrench(&bodies[items[l].2], &bodies[items[l].3]);
-                let lane = as_wrenches(&w[l]);
-                if lane.iter().all(Wrench::is_finite) {
-                    assert_eq!(lane, [s.on_a, s.on_b], "round {round} lane {l}");
-                    exact += 1;
-                } else {
-                    flagged += 1;
-                }
-            }
+            };
+            exact += finite.iter().filter(|f| **f).count();
+            flagged += finite.iter().filter(|f| !**f).count();
         }
         // Both kinds occurred, and most lanes are exact.
         assert!(
@@ -751,22 +768,15 @@ mod tests {
                     (s, l, a, b)
                 })
                 .collect();
-            let mut w = [[Vector::ZERO; 4]; LANES];
-            if !SpringBatch::new(&items).wrenches(&generic, &mut w) {
-                eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
+            let pairs: Vec<_> = items.iter().map(|it| (it.2, it.3)).collect();
+            let Some(finite) = compare(&SpringBatch::new(&items), &springs, &pairs, &bodies, &generic) else {
                 return;
+            };
+            for (l, f) in finite.iter().enumerate() {
+                assert!(*f || degenerate(l), "round {round} lane {l} flagged");
             }
-            for (l, s) in springs.iter().enumerate() {
-                let scalar = s.wrench(&bodies[items[l].2], &bodies[items[l].3]);
-                let lane = as_wrenches(&w[l]);
-                if lane.iter().all(Wrench::is_finite) {
-                    assert_eq!(lane, [scalar.on_a, scalar.on_b], "round {round} lane {l}");
-                    exact += 1;
-                } else {
-                    assert!(degenerate(l), "round {round} lane {l} flagged");
-                    flagged += 1;
-                }
-            }
+            exact += finite.iter().filter(|f| **f).count();
+            flagged += finite.iter().filter(|f| !**f).count();
         }
         assert!(exact > 500 && flagged > 10, "exact {exact}, flagged {flagged}");
     }
