@@ -1009,12 +1009,9 @@ impl Linker {
                 );
                 continue;
             }
-            if let Some(first) = first_loc.get(&name) {
-                let at = self.loc_string(*first);
-                self.error(loc, format!("duplicate body `{name}` (first defined at {at})"));
+            if !self.first_definition(&mut first_loc, "body", &name, loc) {
                 continue;
             }
-            first_loc.insert(name.clone(), loc);
             let sub = |k: &'static str| {
                 let mut p = base.to_vec();
                 p.push(f(k));
@@ -1159,12 +1156,9 @@ impl Linker {
             if !self.check_name(&fr.name, "frame", loc) {
                 continue;
             }
-            if let Some(first) = first_loc.get(&name) {
-                let at = self.loc_string(*first);
-                self.error(loc, format!("duplicate frame `{name}` (first defined at {at})"));
+            if !self.first_definition(&mut first_loc, "frame", &name, loc) {
                 continue;
             }
-            first_loc.insert(name.clone(), loc);
             let body_loc = self.loc(r.file, &[f("frames"), ix(r.index), f("body")]);
             let body = self.body_ref(r.scope, &fr.body, body_loc, &format!("frame `{name}`"));
             let on_ground = fr.body == "ground";
@@ -1261,12 +1255,9 @@ impl Linker {
             if !self.check_name(el.name(), "element", loc) {
                 continue;
             }
-            if let Some(first) = first_loc.get(&name) {
-                let at = self.loc_string(*first);
-                self.error(loc, format!("duplicate element `{name}` (first defined at {at})"));
+            if !self.first_definition(&mut first_loc, "element", &name, loc) {
                 continue;
             }
-            first_loc.insert(name.clone(), loc);
             match el {
                 Element::Bushing {
                     a,
@@ -1525,6 +1516,23 @@ impl Linker {
         FrameSrc::Named(i)
     }
 
+    /// Record the first definition of `name` (a `kind`), or report a duplicate and return false.
+    fn first_definition(
+        &mut self,
+        seen: &mut HashMap<String, Loc>,
+        kind: &str,
+        name: &str,
+        loc: Loc,
+    ) -> bool {
+        if let Some(first) = seen.get(name) {
+            let at = self.loc_string(*first);
+            self.error(loc, format!("duplicate {kind} `{name}` (first defined at {at})"));
+            return false;
+        }
+        seen.insert(name.to_string(), loc);
+        true
+    }
+
     // --- inputs and outputs ------------------------------------------------------------------
 
     fn inputs(&mut self, raw: &[RawRef]) -> Vec<CInput> {
@@ -1538,12 +1546,9 @@ impl Linker {
             if !self.check_name(&inp.name, "input", loc) {
                 continue;
             }
-            if let Some(first) = first_loc.get(&name) {
-                let at = self.loc_string(*first);
-                self.error(loc, format!("duplicate input `{name}` (first defined at {at})"));
+            if !self.first_definition(&mut first_loc, "input", &name, loc) {
                 continue;
             }
-            first_loc.insert(name.clone(), loc);
             let bl = self.loc(r.file, &[f("inputs"), ix(r.index), f("body")]);
             let body = self.body_ref(r.scope, &inp.body, bl, &format!("input `{name}`"));
             out.push(CInput { name, body });
@@ -1562,12 +1567,9 @@ impl Linker {
             if !self.check_name(&o.name, "output", loc) {
                 continue;
             }
-            if let Some(first) = first_loc.get(&name) {
-                let at = self.loc_string(*first);
-                self.error(loc, format!("duplicate output `{name}` (first defined at {at})"));
+            if !self.first_definition(&mut first_loc, "output", &name, loc) {
                 continue;
             }
-            first_loc.insert(name.clone(), loc);
             let bl = self.loc(r.file, &[f("outputs"), ix(r.index), f("body")]);
             let body = self.body_ref(r.scope, &o.body, bl, &format!("output `{name}`"));
             let point = o.point.as_ref().map(|p| CPoint {
