@@ -7,7 +7,7 @@
 use std::collections::HashSet;
 use std::fmt::Write as _;
 
-use bushkit_assembly::{Model, ModelBody, ModelBushing, ModelPose, ModelShape};
+use bushkit_assembly::{Model, ModelBody, ModelBushing, ModelPose, ModelShape, ModelSpring};
 
 use crate::error::UrdfError;
 use crate::import::GRAVITY;
@@ -256,6 +256,63 @@ fn inertia_attrs(b: &ModelBody) -> String {
     )
 }
 
+/// How a Drake element's children are written: URDF as `<drake:tag attribute="value"/>`,
+/// SDFormat as `<drake:tag>value</drake:tag>`.
+#[derive(Clone, Copy)]
+enum Dialect {
+    Urdf,
+    Sdf,
+}
+
+/// A child of a Drake element: tag (without `drake:`), its URDF attribute, and the value as
+/// written (already escaped).
+type DrakeTag = (&'static str, &'static str, String);
+
+/// `<drake:{tag} name="…">` with its children, at `indent`.
+fn write_drake(
+    out: &mut String,
+    dialect: Dialect,
+    indent: &str,
+    tag: &str,
+    name: &str,
+    children: &[DrakeTag],
+) {
+    let _ = writeln!(out, "{indent}<drake:{tag} name=\"{}\">", xml_escape(name));
+    for (child, attribute, value) in children {
+        let _ = match dialect {
+            Dialect::Urdf => writeln!(out, "{indent}  <drake:{child} {attribute}=\"{value}\"/>"),
+            Dialect::Sdf => writeln!(out, "{indent}  <drake:{child}>{value}</drake:{child}>"),
+        };
+    }
+    let _ = writeln!(out, "{indent}</drake:{tag}>");
+}
+
+/// The children of `drake:linear_bushing_rpy` (Drake orders torque before force).
+fn bushing_tags(p: &Bushing<'_>) -> Vec<DrakeTag> {
+    let (k, c) = (p.k, p.c);
+    vec![
+        ("bushing_frameA", "name", xml_escape(&p.frame_a)),
+        ("bushing_frameC", "name", xml_escape(&p.frame_c)),
+        ("bushing_torque_stiffness", "value", num3([k[3], k[4], k[5]])),
+        ("bushing_torque_damping", "value", num3([c[3], c[4], c[5]])),
+        ("bushing_force_stiffness", "value", num3([k[0], k[1], k[2]])),
+        ("bushing_force_damping", "value", num3([c[0], c[1], c[2]])),
+    ]
+}
+
+/// The children of `drake:linear_spring_damper`.
+fn spring_tags(s: &ModelSpring) -> Vec<DrakeTag> {
+    vec![
+        ("linear_spring_damper_body_A", "name", xml_escape(&s.body_a)),
+        ("linear_spring_damper_p_AP", "value", num3(s.point_a)),
+        ("linear_spring_damper_body_B", "name", xml_escape(&s.body_b)),
+        ("linear_spring_damper_p_BQ", "value", num3(s.point_b)),
+        ("linear_spring_damper_free_length", "value", num(s.free_length)),
+        ("linear_spring_damper_stiffness", "value", num(s.stiffness)),
+        ("linear_spring_damper_damping", "value", num(s.damping)),
+    ]
+}
+
 /// The model as URDF with Drake's extensions.
 ///
 /// Every body is a link with an `<inertial>` (COM and tensor in the body axes) hanging on a
@@ -340,31 +397,23 @@ pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
                 num3(rpy)
             );
         }
-        let (k, c) = (p.k, p.c);
-        let _ = writeln!(
-            out,
-            "  <drake:linear_bushing_rpy name=\"{}\">\n    <drake:bushing_frameA name=\"{}\"/>\n    <drake:bushing_frameC name=\"{}\"/>\n    <drake:bushing_torque_stiffness value=\"{}\"/>\n    <drake:bushing_torque_damping value=\"{}\"/>\n    <drake:bushing_force_stiffness value=\"{}\"/>\n    <drake:bushing_force_damping value=\"{}\"/>\n  </drake:linear_bushing_rpy>",
-            xml_escape(&p.b.name),
-            xml_escape(&p.frame_a),
-            xml_escape(&p.frame_c),
-            num3([k[3], k[4], k[5]]),
-            num3([c[3], c[4], c[5]]),
-            num3([k[0], k[1], k[2]]),
-            num3([c[0], c[1], c[2]]),
+        write_drake(
+            &mut out,
+            Dialect::Urdf,
+            "  ",
+            "linear_bushing_rpy",
+            &p.b.name,
+            &bushing_tags(p),
         );
     }
     for s in &model.springs {
-        let _ = writeln!(
-            out,
-            "  <drake:linear_spring_damper name=\"{}\">\n    <drake:linear_spring_damper_body_A name=\"{}\"/>\n    <drake:linear_spring_damper_p_AP value=\"{}\"/>\n    <drake:linear_spring_damper_body_B name=\"{}\"/>\n    <drake:linear_spring_damper_p_BQ value=\"{}\"/>\n    <drake:linear_spring_damper_free_length value=\"{}\"/>\n    <drake:linear_spring_damper_stiffness value=\"{}\"/>\n    <drake:linear_spring_damper_damping value=\"{}\"/>\n  </drake:linear_spring_damper>",
-            xml_escape(&s.name),
-            xml_escape(&s.body_a),
-            num3(s.point_a),
-            xml_escape(&s.body_b),
-            num3(s.point_b),
-            num(s.free_length),
-            num(s.stiffness),
-            num(s.damping),
+        write_drake(
+            &mut out,
+            Dialect::Urdf,
+            "  ",
+            "linear_spring_damper",
+            &s.name,
+            &spring_tags(s),
         );
     }
     out.push_str("</robot>\n");
@@ -446,31 +495,23 @@ pub fn export_sdf(model: &Model) -> Result<String, UrdfError> {
                 sdf_pose(pose)
             );
         }
-        let (k, c) = (p.k, p.c);
-        let _ = writeln!(
-            out,
-            "    <drake:linear_bushing_rpy name=\"{}\">\n      <drake:bushing_frameA>{}</drake:bushing_frameA>\n      <drake:bushing_frameC>{}</drake:bushing_frameC>\n      <drake:bushing_torque_stiffness>{}</drake:bushing_torque_stiffness>\n      <drake:bushing_torque_damping>{}</drake:bushing_torque_damping>\n      <drake:bushing_force_stiffness>{}</drake:bushing_force_stiffness>\n      <drake:bushing_force_damping>{}</drake:bushing_force_damping>\n    </drake:linear_bushing_rpy>",
-            xml_escape(&p.b.name),
-            xml_escape(&p.frame_a),
-            xml_escape(&p.frame_c),
-            num3([k[3], k[4], k[5]]),
-            num3([c[3], c[4], c[5]]),
-            num3([k[0], k[1], k[2]]),
-            num3([c[0], c[1], c[2]]),
+        write_drake(
+            &mut out,
+            Dialect::Sdf,
+            "    ",
+            "linear_bushing_rpy",
+            &p.b.name,
+            &bushing_tags(p),
         );
     }
     for s in &model.springs {
-        let _ = writeln!(
-            out,
-            "    <drake:linear_spring_damper name=\"{}\">\n      <drake:linear_spring_damper_body_A>{}</drake:linear_spring_damper_body_A>\n      <drake:linear_spring_damper_p_AP>{}</drake:linear_spring_damper_p_AP>\n      <drake:linear_spring_damper_body_B>{}</drake:linear_spring_damper_body_B>\n      <drake:linear_spring_damper_p_BQ>{}</drake:linear_spring_damper_p_BQ>\n      <drake:linear_spring_damper_free_length>{}</drake:linear_spring_damper_free_length>\n      <drake:linear_spring_damper_stiffness>{}</drake:linear_spring_damper_stiffness>\n      <drake:linear_spring_damper_damping>{}</drake:linear_spring_damper_damping>\n    </drake:linear_spring_damper>",
-            xml_escape(&s.name),
-            xml_escape(&s.body_a),
-            num3(s.point_a),
-            xml_escape(&s.body_b),
-            num3(s.point_b),
-            num(s.free_length),
-            num(s.stiffness),
-            num(s.damping),
+        write_drake(
+            &mut out,
+            Dialect::Sdf,
+            "    ",
+            "linear_spring_damper",
+            &s.name,
+            &spring_tags(s),
         );
     }
     out.push_str("  </model>\n</sdf>\n");
