@@ -104,16 +104,6 @@ pub struct GenericState<T> {
 }
 
 impl GenericState<f64> {
-    /// Overwrite with [`Self::from_state`]`(s)` in place.
-    #[inline]
-    pub fn set(&mut self, s: &BodyState) {
-        self.com = V3::from_vec(s.world_com());
-        self.rot = M3::from_quat(s.world_from_body.rotation);
-        self.local_com = s.local_com;
-        self.linvel = V3::from_vec(s.linvel);
-        self.angvel = V3::from_vec(s.angvel);
-    }
-
     /// The world frame: at rest at the identity.
     pub const WORLD: GenericState<f64> = GenericState {
         com: V3([0.0; 3]),

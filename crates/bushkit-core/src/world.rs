@@ -489,7 +489,7 @@ impl World {
         self.physics.bodies.get_mut(h)
     }
     fn name_of(&self, h: RigidBodyHandle) -> String {
-        self.names.get(&h).cloned().unwrap_or_else(|| format!("{h:?}"))
+        name_of(&self.names, h)
     }
 
     /// Prescribe the motion of a body (made kinematic): elements see `motion(t)` exactly,
@@ -708,9 +708,7 @@ impl World {
     #[inline(never)]
     fn read_bodies(&mut self) -> Result<(), CoreError> {
         let t = self.time;
-        let ip = &self.physics.integration_parameters;
-        let v_cap = ip.normalized_max_linear_velocity * ip.length_unit;
-        let v_warn2 = (0.999 * v_cap) * (0.999 * v_cap);
+        let (v_cap, v_warn2) = self.velocity_cap();
         let half_step = self.options.damping_velocity == DampingVelocity::HalfStep;
         let keep_states = !self.custom.is_empty();
         let (slots, raw) = (&mut self.scratch, &mut self.current_velocity);
@@ -847,9 +845,7 @@ impl World {
     }
 
     fn check_finite(&self) -> Result<(), CoreError> {
-        let ip = &self.physics.integration_parameters;
-        let v_cap = ip.normalized_max_linear_velocity * ip.length_unit;
-        let v_warn2 = (0.999 * v_cap) * (0.999 * v_cap);
+        let (v_cap, v_warn2) = self.velocity_cap();
         for (hb, rb) in self.physics.bodies.iter() {
             if !rb.is_dynamic() {
                 continue;
@@ -857,25 +853,21 @@ impl World {
             let (v, w) = (rb.linvel(), rb.angvel());
             // One sum is finite iff every term is (an overflow to ∞ is a divergence too). The
             // pose was finite before the step (`read_bodies` checks it) and moved by these
-            // velocities, so they decide.
-            if !(v.element_sum() + w.element_sum()).is_finite() {
-                return Err(CoreError::Diverged {
-                    body: self.name_of(hb),
-                    time: self.time,
-                    what: "has a non-finite pose or velocity".into(),
-                });
-            }
-            // rapier clamps velocities instead of letting them overflow: an explicit instability
-            // shows up as a body pinned at the cap.
-            if v.length_squared() >= v_warn2 {
-                return Err(CoreError::Diverged {
-                    body: self.name_of(hb),
-                    time: self.time,
-                    what: format!("reached rapier's velocity cap of {v_cap} m/s (explicit instability?)"),
-                });
+            // velocities, so they decide. rapier clamps velocities instead of letting them
+            // overflow: an explicit instability shows up as a body pinned at the cap.
+            let finite = (v.element_sum() + w.element_sum()).is_finite();
+            if !finite || v.length_squared() >= v_warn2 {
+                return Err(diverged(&self.names, hb, self.time, finite, v_cap));
             }
         }
         Ok(())
+    }
+
+    /// rapier's velocity cap [m/s], and the squared speed (0.999 of it) taken as reaching it.
+    fn velocity_cap(&self) -> (f64, f64) {
+        let ip = &self.physics.integration_parameters;
+        let v_cap = ip.normalized_max_linear_velocity * ip.length_unit;
+        (v_cap, (0.999 * v_cap) * (0.999 * v_cap))
     }
 
     /// Energy bookkeeping at the current state.
