@@ -1,0 +1,75 @@
+//! The connectivity warning: free bodies that no chain of elements holds.
+
+use super::Linker;
+use crate::compile::ir::{BodyRef, CBody, CBushing, CSpring};
+use crate::compile::load::Pending;
+use crate::error::Severity;
+
+impl Linker {
+    /// Warns about groups of free bodies that no chain of elements ties to the ground or to a
+    /// fixed body (they fall freely under gravity).
+    pub(super) fn connectivity(&mut self, bodies: &[CBody], bushings: &[CBushing], springs: &[CSpring]) {
+        let n = bodies.len();
+        // Node n is the ground.
+        let mut parent: Vec<usize> = (0..=n).collect();
+        fn root(p: &mut [usize], mut x: usize) -> usize {
+            while p[x] != x {
+                p[x] = p[p[x]];
+                x = p[x];
+            }
+            x
+        }
+        let node = |r: BodyRef| match r {
+            BodyRef::Ground => Some(n),
+            BodyRef::Body(i) => Some(if bodies[i].fixed { n } else { i }),
+            BodyRef::Invalid => None,
+        };
+        let pairs = bushings
+            .iter()
+            .map(|b| (b.a, b.c))
+            .chain(springs.iter().map(|s| (s.a, s.b)));
+        for (a, b) in pairs {
+            if let (Some(x), Some(y)) = (node(a), node(b)) {
+                let (rx, ry) = (root(&mut parent, x), root(&mut parent, y));
+                parent[rx] = ry;
+            }
+        }
+        for (i, b) in bodies.iter().enumerate() {
+            if b.fixed {
+                parent[i] = n;
+            }
+        }
+        let ground = root(&mut parent, n);
+        let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
+        for i in 0..n {
+            let r = root(&mut parent, i);
+            if r == ground {
+                continue;
+            }
+            match groups.iter_mut().find(|(g, _)| *g == r) {
+                Some((_, members)) => members.push(i),
+                None => groups.push((r, vec![i])),
+            }
+        }
+        for (_, members) in groups {
+            let names: Vec<String> = members.iter().map(|&i| format!("`{}`", bodies[i].name)).collect();
+            let first = &bodies[members[0]];
+            let msg = if members.len() == 1 {
+                format!(
+                    "body {} is held by no element: no bushing or spring connects it, directly or through other bodies, to the ground or a fixed body",
+                    names[0]
+                )
+            } else {
+                format!(
+                    "bodies {} are held by no element: no bushing or spring connects them, directly or through other bodies, to the ground or a fixed body",
+                    names.join(", ")
+                )
+            };
+            self.diags.push(Pending {
+                severity: Severity::Warning,
+                loc: first.loc,
+                message: msg,
+            });
+        }
+    }
+}
