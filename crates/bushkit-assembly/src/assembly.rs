@@ -8,7 +8,7 @@ use ron::ser::PrettyConfig;
 
 use crate::build::{Built, Handles};
 use crate::compile::{Program, Source, compile, suggest};
-use crate::error::{AssemblyError, Diagnostic};
+use crate::error::{AssemblyError, Diagnostic, ResolveError};
 use crate::expr::Code;
 use crate::model::Model;
 use crate::resolve::resolve;
@@ -62,14 +62,13 @@ impl Assembly {
             Ok(_) => Err(AssemblyError {
                 diagnostics: sort(diags, &program),
             }),
-            Err(resolve_errors) => {
+            Err(resolve_error) => {
                 let mut all = diags;
-                // A generic "has errors" from resolution adds nothing to compile errors.
-                all.extend(
-                    resolve_errors
-                        .into_iter()
-                        .filter(|d| !(compile_failed && d.line == 0)),
-                );
+                match resolve_error {
+                    // A poisoned value adds nothing to the compile errors that poisoned it.
+                    ResolveError::Poisoned if compile_failed => {}
+                    e => all.extend(e.into_diagnostics(top_file(&program))),
+                }
                 Err(AssemblyError {
                     diagnostics: sort(all, &program),
                 })
@@ -170,11 +169,13 @@ impl Assembly {
                 }
                 Ok(())
             }
-            Err(diagnostics) => {
+            Err(e) => {
                 for (&(i, _), code) in targets.iter().zip(saved) {
                     self.program.params[i].code = code;
                 }
-                Err(AssemblyError { diagnostics })
+                Err(AssemblyError {
+                    diagnostics: e.into_diagnostics(top_file(&self.program)),
+                })
             }
         }
     }
@@ -198,7 +199,9 @@ impl Assembly {
     /// # Errors
     /// Numeric problems with their positions.
     pub fn resolve(&self) -> Result<Model, AssemblyError> {
-        resolve(&self.program).map_err(|diagnostics| AssemblyError { diagnostics })
+        resolve(&self.program).map_err(|e| AssemblyError {
+            diagnostics: e.into_diagnostics(top_file(&self.program)),
+        })
     }
 
     /// The top file written back as RON. Parsing it gives back an equal [`AssemblyFile`]
@@ -226,6 +229,11 @@ impl Assembly {
     pub fn from_world(world: &World, handles: &Handles) -> Result<AssemblyFile, AssemblyError> {
         Ok(Model::from_world(world, handles)?.to_assembly_file())
     }
+}
+
+/// The top file as named in messages.
+fn top_file(program: &Program) -> &str {
+    program.displays.first().map_or("", String::as_str)
 }
 
 fn sort(mut diags: Vec<Diagnostic>, program: &Program) -> Vec<Diagnostic> {

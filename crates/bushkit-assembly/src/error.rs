@@ -127,3 +127,58 @@ impl fmt::Display for AssemblyError {
         Ok(())
     }
 }
+
+/// Why a full 6×6 bushing matrix (stiffness or damping) is refused. Indices are 0-based, in the
+/// order x, y, z, rx, ry, rz; the resolver prefixes the element and matrix it is about.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub(crate) enum MatrixDefect {
+    /// An entry is NaN or infinite.
+    #[error("matrix has a non-finite entry")]
+    NonFinite {
+        /// 0-based row of the first such entry.
+        row: usize,
+        /// 0-based column of the first such entry.
+        col: usize,
+    },
+    /// `m[row][col]` and `m[col][row]` differ by more than the tolerance (`row < col`).
+    #[error(
+        "matrix is not symmetric: [{row}][{col}] = {upper} but [{col}][{row}] = {lower} (0-based [row][column], order x, y, z, rx, ry, rz)"
+    )]
+    NotSymmetric {
+        /// 0-based row of the upper-triangle entry.
+        row: usize,
+        /// 0-based column of the upper-triangle entry.
+        col: usize,
+        /// `m[row][col]`.
+        upper: f64,
+        /// `m[col][row]`.
+        lower: f64,
+    },
+    /// Symmetric, but with an eigenvalue below the (negative) tolerance.
+    #[error("matrix is not positive semi-definite (smallest eigenvalue {min_eigenvalue:.6e})")]
+    NotPositiveSemidefinite {
+        /// The smallest eigenvalue, in the matrix's units (N/m, N·m/rad, N·s/m, …).
+        min_eigenvalue: f64,
+    },
+}
+
+/// Why a compiled program did not resolve into a model.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum ResolveError {
+    /// Numeric problems found by the resolver, sorted by position.
+    Numeric(Vec<Diagnostic>),
+    /// No new problem: a value is missing only because a compile error (already reported)
+    /// poisoned it.
+    Poisoned,
+}
+
+impl ResolveError {
+    /// The diagnostics to show on their own, without the compile diagnostics: a poisoned value
+    /// becomes one unpositioned error about `origin` (the top file).
+    pub(crate) fn into_diagnostics(self, origin: &str) -> Vec<Diagnostic> {
+        match self {
+            Self::Numeric(diagnostics) => diagnostics,
+            Self::Poisoned => vec![Diagnostic::error(origin, 0, 0, "the assembly has errors")],
+        }
+    }
+}

@@ -11,7 +11,7 @@ use crate::compile::{
     BodyRef, CAttach, CBody, CBushing, CDamping, CInertia, CMatrix, CPoint, CPose, CShape, CSpring, CValue,
     FrameSrc, Loc, Program, Rel,
 };
-use crate::error::{Diagnostic, Severity};
+use crate::error::{MatrixDefect, ResolveError, Severity};
 use crate::mass::{damping_equal_ratio, damping_from_ratio, reduced_mass, spatial_mass_diagonal};
 use crate::model::{
     Model, ModelBody, ModelBushing, ModelInput, ModelOutput, ModelParameter, ModelPose, ModelShape,
@@ -48,7 +48,7 @@ struct Resolver<'a> {
 }
 
 /// Evaluates the program. Errors are returned sorted by position.
-pub(crate) fn resolve(p: &Program) -> Result<Model, Vec<Diagnostic>> {
+pub(crate) fn resolve(p: &Program) -> Result<Model, ResolveError> {
     let mut r = Resolver {
         p,
         vals: vec![None; p.params.len()],
@@ -65,20 +65,54 @@ pub(crate) fn resolve(p: &Program) -> Result<Model, Vec<Diagnostic>> {
     }
     let mut errs = std::mem::take(&mut r.errors);
     errs.sort_by_key(|(l, _)| (l.file, l.pos.line, l.pos.col));
-    let mut diags: Vec<Diagnostic> = errs
-        .into_iter()
-        .map(|(l, m)| p.diagnostic(Severity::Error, l, m))
-        .collect();
-    if diags.is_empty() {
+    if errs.is_empty() {
         // A poisoned value without a fresh error means compile-time errors already cover it.
-        diags.push(Diagnostic::error(
-            p.displays.first().map_or("", String::as_str),
-            0,
-            0,
-            "the assembly has errors",
-        ));
+        return Err(ResolveError::Poisoned);
     }
-    Err(diags)
+    Err(ResolveError::Numeric(
+        errs.into_iter()
+            .map(|(l, m)| p.diagnostic(Severity::Error, l, m))
+            .collect(),
+    ))
+}
+
+/// Relative tolerance of the symmetry check, times the largest entry.
+const SYMMETRY_TOL: f64 = 1e-9;
+
+/// Relative tolerance of the smallest eigenvalue below zero, times the largest entry (round-off
+/// of a singular matrix, e.g. a bushing free along one axis).
+const PSD_TOL: f64 = 1e-12;
+
+/// Checks that a full bushing matrix is symmetric positive semi-definite; the same test and
+/// tolerances as `bushkit_core::check_spd`, with the defect as data.
+fn psd_defect(m: &Matrix6<f64>) -> Option<MatrixDefect> {
+    if let Some(k) = m.iter().position(|x| !x.is_finite()) {
+        // nalgebra stores columns first.
+        return Some(MatrixDefect::NonFinite {
+            row: k % 6,
+            col: k / 6,
+        });
+    }
+    let scale = m.amax().max(f64::MIN_POSITIVE);
+    for row in 0..6 {
+        for col in (row + 1)..6 {
+            let (upper, lower) = (m[(row, col)], m[(col, row)]);
+            if (upper - lower).abs() > SYMMETRY_TOL * scale {
+                return Some(MatrixDefect::NotSymmetric {
+                    row,
+                    col,
+                    upper,
+                    lower,
+                });
+            }
+        }
+    }
+    let min_eigenvalue = m
+        .symmetric_eigenvalues()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    (min_eigenvalue < -PSD_TOL * scale).then_some(MatrixDefect::NotPositiveSemidefinite { min_eigenvalue })
 }
 
 fn fmt3(v: [f64; 3]) -> String {
@@ -434,15 +468,10 @@ impl Resolver<'_> {
     }
 
     fn check_psd(&mut self, m: &Matrix6<f64>, what: &str, loc: Loc) -> bool {
-        match bushkit_core::check_spd(what, m) {
-            Ok(()) => true,
-            Err(reason) => {
-                let hint = if reason.contains("symmetric") {
-                    " (0-based [row][column], order x, y, z, rx, ry, rz)"
-                } else {
-                    ""
-                };
-                self.error(loc, format!("{reason}{hint}"));
+        match psd_defect(m) {
+            None => true,
+            Some(defect) => {
+                self.error(loc, format!("{what} {defect}"));
                 false
             }
         }
@@ -627,5 +656,95 @@ impl Resolver<'_> {
             free_length,
             source: self.p.loc_string(s.loc),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric positive definite matrix with coupling between x and ry.
+    fn spd() -> Matrix6<f64> {
+        let mut m = Matrix6::from_diagonal(&[1e5, 2e5, 3e5, 40.0, 50.0, 60.0].into());
+        m[(0, 4)] = 30.0;
+        m[(4, 0)] = 30.0;
+        m
+    }
+
+    /// The verdict of `psd_defect` must be core's (it replaces `check_spd` only to return data).
+    fn agrees_with_core(m: &Matrix6<f64>) -> Option<MatrixDefect> {
+        let defect = psd_defect(m);
+        assert_eq!(
+            defect.is_some(),
+            bushkit_core::check_spd("m", m).is_err(),
+            "{defect:?} for {m}"
+        );
+        defect
+    }
+
+    #[test]
+    fn symmetric_psd_matrices_pass() {
+        assert_eq!(agrees_with_core(&spd()), None);
+        // Singular: a bushing free along rz.
+        let mut free = spd();
+        free[(5, 5)] = 0.0;
+        assert_eq!(agrees_with_core(&free), None);
+        // Asymmetric within the relative tolerance of the largest entry (3e5).
+        let mut close = spd();
+        close[(4, 0)] += 0.5 * SYMMETRY_TOL * 3e5;
+        assert_eq!(agrees_with_core(&close), None);
+    }
+
+    #[test]
+    fn first_asymmetric_pair_is_reported_with_both_entries() {
+        let mut m = spd();
+        m[(5, 4)] = 2.0;
+        m[(4, 3)] = -1.0;
+        // Row-major over the upper triangle: [3][4] comes before [4][5].
+        let defect = agrees_with_core(&m);
+        assert_eq!(
+            defect,
+            Some(MatrixDefect::NotSymmetric {
+                row: 3,
+                col: 4,
+                upper: 0.0,
+                lower: -1.0
+            })
+        );
+        assert_eq!(
+            defect.map(|d| d.to_string()).as_deref(),
+            Some(
+                "matrix is not symmetric: [3][4] = 0 but [4][3] = -1 \
+                 (0-based [row][column], order x, y, z, rx, ry, rz)"
+            )
+        );
+    }
+
+    #[test]
+    fn indefinite_matrix_reports_its_smallest_eigenvalue() {
+        // The y-z block [[1, 2], [2, 1]] has eigenvalues 3 and -1; the rest is the identity.
+        let mut m = Matrix6::identity();
+        m[(1, 2)] = 2.0;
+        m[(2, 1)] = 2.0;
+        match agrees_with_core(&m) {
+            Some(d @ MatrixDefect::NotPositiveSemidefinite { min_eigenvalue }) => {
+                assert!((min_eigenvalue + 1.0).abs() < 1e-12, "{min_eigenvalue}");
+                assert_eq!(
+                    d.to_string(),
+                    "matrix is not positive semi-definite (smallest eigenvalue -1.000000e0)"
+                );
+            }
+            other => panic!("expected NotPositiveSemidefinite, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn non_finite_entry_is_located() {
+        let mut m = spd();
+        m[(2, 3)] = f64::NAN;
+        assert_eq!(
+            agrees_with_core(&m),
+            Some(MatrixDefect::NonFinite { row: 2, col: 3 })
+        );
     }
 }
