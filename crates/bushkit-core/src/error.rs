@@ -38,7 +38,8 @@ pub enum CoreError {
         /// The body that sets the limit.
         body: String,
     },
-    /// The simulation produced NaN/inf or rapier quarantined a body.
+    /// The simulation produced NaN/inf, a body reached rapier's velocity cap, or rapier
+    /// quarantined a body.
     #[error("simulation diverged at t = {time:.6} s: body '{body}' {what}")]
     Diverged {
         /// Body name.
@@ -46,7 +47,7 @@ pub enum CoreError {
         /// Simulation time \[s\].
         time: f64,
         /// What was seen.
-        what: String,
+        what: Divergence,
     },
     /// An element produced a non-finite force from finite states.
     #[error("element '{element}' produced a non-finite force at t = {time:.6} s")]
@@ -62,4 +63,22 @@ pub enum CoreError {
     /// A body name is already taken.
     #[error("a body named '{0}' is already in the world")]
     DuplicateBody(String),
+}
+
+/// How a body was seen to diverge ([`CoreError::Diverged`]).
+#[derive(Debug, Error, Clone, Copy, PartialEq)]
+pub enum Divergence {
+    /// Its pose or velocity is NaN or infinite.
+    #[error("has a non-finite pose or velocity")]
+    NonFinite,
+    /// Its speed reached rapier's velocity cap (rapier clamps velocities instead of letting them
+    /// overflow, so an explicit instability shows up as a body pinned at the cap).
+    #[error("reached rapier's velocity cap of {cap_m_s} m/s (explicit instability?)")]
+    VelocityCap {
+        /// The cap, `normalized_max_linear_velocity · length_unit` [m/s].
+        cap_m_s: f64,
+    },
+    /// rapier found it non-finite during its step and quarantined it.
+    #[error("went non-finite and was quarantined by rapier")]
+    Quarantined,
 }

@@ -24,7 +24,7 @@ pub use element::{
     BodyState, DifferentiableElement, ForceElement, GenericState, Matrix12, PairJacobians, PairWrench,
     StiffnessBound, Wrench, jacobians_by_dual, wrench_f64,
 };
-pub use error::CoreError;
+pub use error::{CoreError, Divergence};
 pub use set::{ElementHandle, ElementSet};
 pub use spring::{LinearSpring, LinearSpringBuilder};
 pub use world::{

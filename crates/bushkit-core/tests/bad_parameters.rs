@@ -2,7 +2,7 @@
 
 mod common;
 use bushkit_core::rapier::prelude::*;
-use bushkit_core::{BushingBuilder, CoreError, LinearSpringBuilder, TimeStepPolicy};
+use bushkit_core::{BushingBuilder, CoreError, Divergence, LinearSpringBuilder, TimeStepPolicy};
 use common::*;
 use nalgebra::Matrix6;
 
@@ -136,10 +136,22 @@ fn divergence_is_an_error_naming_the_body_and_time() {
             break;
         }
     }
-    let m = err
-        .expect("an unstable explicit step must be reported")
-        .to_string();
+    let err = err.expect("an unstable explicit step must be reported");
+    let m = err.to_string();
     assert!(m.contains("body") && m.contains("diverged at t ="), "{m}");
+    // The same as data, for callers that branch on it.
+    match err {
+        CoreError::Diverged { body, time, what } => {
+            assert_eq!(body, "body");
+            assert!(time > 0.0 && time <= 10_000.0 * 1e-3, "t = {time}");
+            assert!(
+                matches!(what, Divergence::VelocityCap { cap_m_s } if cap_m_s > 0.0)
+                    || what == Divergence::NonFinite,
+                "{what:?}"
+            );
+        }
+        e => panic!("expected Diverged, got {e:?}"),
+    }
 }
 
 #[test]
@@ -149,6 +161,12 @@ fn quarantined_nan_body_is_an_error_naming_the_body() {
     w.body_mut(h)
         .expect("body")
         .set_linvel(v(f64::NAN, 0.0, 0.0), true);
-    let m = msg(w.step());
+    let err = w.step().expect_err("a NaN velocity must be reported");
+    let m = err.to_string();
     assert!(m.contains("'body'") && m.contains("diverged at t ="), "{m}");
+    // Caught when the state is read, before rapier steps with it.
+    assert!(
+        matches!(&err, CoreError::Diverged { body, what: Divergence::NonFinite, .. } if body == "body"),
+        "{err:?}"
+    );
 }

@@ -1,5 +1,6 @@
 //! Errors of the sweep crate.
 
+use bushkit_core::CoreError;
 use thiserror::Error;
 
 /// What can go wrong in a frequency sweep.
@@ -37,13 +38,15 @@ pub enum SweepError {
         /// Frequency \[Hz\].
         freq_hz: f64,
     },
-    /// The time-domain run diverged.
-    #[error("time-domain run at {freq_hz} Hz failed: {reason}")]
+    /// The time-domain run failed: the simulation diverged or refused the time step.
+    #[error("time-domain run at {freq_hz} Hz failed: {error}")]
     Diverged {
         /// Frequency \[Hz\].
         freq_hz: f64,
-        /// What the simulator reported.
-        reason: String,
+        /// What the simulator reported, as data: for [`CoreError::Diverged`] the body, the time
+        /// and what was seen. Formatted into this error's message, so it is deliberately not
+        /// also its `source()` (a report of the chain would say it twice).
+        error: CoreError,
     },
     /// A bad channel for this quantity.
     #[error("{0}")]

@@ -294,10 +294,7 @@ where
             }
         })
     };
-    let err = |e: bushkit_core::CoreError| SweepError::Diverged {
-        freq_hz,
-        reason: e.to_string(),
-    };
+    let err = |error| SweepError::Diverged { freq_hz, error };
     let mut prev = None;
     let mut last = (0.0, 0.0, 0.0);
     let mut periods = 0;

@@ -1,0 +1,63 @@
+//! [`WorldOptions`] and the choices they hold: time-step policy and damping velocity.
+
+use rapier3d_f64::math::Vector;
+
+#[cfg(doc)]
+use super::World;
+#[cfg(doc)]
+use crate::error::CoreError;
+
+/// What [`World::step`] does when `dt` exceeds the stable explicit time step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TimeStepPolicy {
+    /// Return [`CoreError::TimeStepTooLarge`].
+    #[default]
+    Error,
+    /// Split the step into equal substeps, each within the limit (each substep is a full
+    /// rapier step with `num_solver_iterations = 1`).
+    Substep,
+    /// Do not check (for users who know better, e.g. heavily damped toy models).
+    Unchecked,
+}
+
+/// Options of a [`World`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldOptions {
+    /// Time step \[s\].
+    pub dt: f64,
+    /// Gravity [m/s²], world axes.
+    pub gravity: Vector,
+    /// Behaviour when `dt` exceeds the stability estimate.
+    pub time_step: TimeStepPolicy,
+    /// Fraction of the estimated critical step that is accepted (0 < s ≤ 1).
+    pub stability_safety: f64,
+    /// Which velocity the elements' dampers see.
+    pub damping_velocity: DampingVelocity,
+}
+
+/// The velocity used for damping forces.
+///
+/// rapier's symplectic Euler keeps velocities half a step behind positions (`v_n` is the mean
+/// velocity over the previous step). Damping forces evaluated with it lag by `dt/2`, which shifts
+/// the effective mass by `c·dt/2` and gives O(ζωdt) errors near resonance. `HalfStep`
+/// extrapolates `v + ½(v_n − v_{n−1})` (second order); `Raw` uses rapier's velocity as it is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DampingVelocity {
+    /// Second-order estimate of the velocity at the current time (default).
+    #[default]
+    HalfStep,
+    /// rapier's velocity.
+    Raw,
+}
+
+impl Default for WorldOptions {
+    fn default() -> Self {
+        Self {
+            dt: 1e-4,
+            gravity: Vector::ZERO,
+            time_step: TimeStepPolicy::Error,
+            stability_safety: 1.0,
+            damping_velocity: DampingVelocity::HalfStep,
+        }
+    }
+}
