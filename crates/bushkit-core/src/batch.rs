@@ -624,20 +624,26 @@ mod tests {
     use rapier3d_f64::math::{Pose, Rotation};
 
     /// Run `batch` and compare each lane with `elements[l].wrench` on the bodies `pairs[l]`:
-    /// a finite lane must equal it exactly. Per lane, whether it was finite; `None` (after
-    /// saying so) on a CPU without AVX, where the kernels are neither used nor testable.
+    /// a finite lane must equal it exactly. Per lane, whether it was finite.
+    ///
+    /// The callers are ignored (with a reason `cargo test` prints) unless `build.rs` found AVX
+    /// on the build host; here the kernel must therefore run, and a CPU without AVX after all
+    /// (tests built on one machine and run on another, or `--include-ignored`) is a failure,
+    /// never a silent pass.
     fn compare<B: Batch, E: ForceElement>(
         batch: &B,
         elements: &[E],
         pairs: &[(usize, usize)],
         bodies: &[BodyState],
         flats: &[Flat],
-    ) -> Option<Vec<bool>> {
+    ) -> Vec<bool> {
         let mut w = [[Vector::ZERO; 4]; LANES];
-        if !batch.wrenches(flats, &mut w) {
-            eprintln!("this CPU has no AVX: the batched kernel is not used and not tested");
-            return None;
-        }
+        assert!(
+            batch.wrenches(flats, &mut w),
+            "this CPU has no AVX, so the batched kernel cannot be tested here (built with \
+             bushkit_host_avx = {}; run without --include-ignored on a CPU without AVX)",
+            cfg!(bushkit_host_avx)
+        );
         let finite = elements
             .iter()
             .zip(pairs)
@@ -661,7 +667,7 @@ mod tests {
                 }
                 finite
             });
-        Some(finite.collect())
+        finite.collect()
     }
 
     fn random_bushing(rng: &mut Rng, rotated: bool) -> Bushing {
@@ -695,6 +701,7 @@ mod tests {
     /// Every lane equals the scalar wrench bit for bit (small rotations), and lanes beyond
     /// the small-rotation branch come out non-finite (so the caller redoes them in f64).
     #[test]
+    #[cfg_attr(not(bushkit_host_avx), ignore = "SKIPPED: this CPU has no AVX")]
     fn batch_matches_scalar_bitwise() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         let (mut exact, mut flagged) = (0, 0);
@@ -714,9 +721,7 @@ mod tests {
                 .map(|(l, b)| (b.lane_terms().expect("diagonal"), l, l % 5, (l + 1 + round) % 5))
                 .collect();
             let pairs: Vec<_> = items.iter().map(|it| (it.2, it.3)).collect();
-            let Some(finite) = compare(&LaneBatch::new(&items), &bushings, &pairs, &bodies, &generic) else {
-                return;
-            };
+            let finite = compare(&LaneBatch::new(&items), &bushings, &pairs, &bodies, &generic);
             exact += finite.iter().filter(|f| **f).count();
             flagged += finite.iter().filter(|f| !**f).count();
         }
@@ -729,6 +734,7 @@ mod tests {
 
     /// The same for point springs; a spring of zero length comes out non-finite.
     #[test]
+    #[cfg_attr(not(bushkit_host_avx), ignore = "SKIPPED: this CPU has no AVX")]
     fn spring_batch_matches_scalar_bitwise() {
         use crate::LinearSpringBuilder;
         let mut rng = Rng(0x2545_f491_4f6c_dd1d);
@@ -769,9 +775,7 @@ mod tests {
                 })
                 .collect();
             let pairs: Vec<_> = items.iter().map(|it| (it.2, it.3)).collect();
-            let Some(finite) = compare(&SpringBatch::new(&items), &springs, &pairs, &bodies, &generic) else {
-                return;
-            };
+            let finite = compare(&SpringBatch::new(&items), &springs, &pairs, &bodies, &generic);
             for (l, f) in finite.iter().enumerate() {
                 assert!(*f || degenerate(l), "round {round} lane {l} flagged");
             }
