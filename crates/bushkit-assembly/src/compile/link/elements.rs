@@ -106,109 +106,9 @@ impl Linker {
                             ),
                         );
                     }
-                    let pp = sub("placement");
-                    let (frame_a, frame_c) = match &placement {
-                        Placement::World(p) => {
-                            let mut path = pp.clone();
-                            path.push(ix(0));
-                            let pose = self.pose(p, r.scope, r.file, &path);
-                            let at = CAttach {
-                                rel: Rel::Scope(r.scope),
-                                pose,
-                            };
-                            (
-                                FrameSrc::Attach(Box::new(at.clone())),
-                                FrameSrc::Attach(Box::new(at)),
-                            )
-                        }
-                        Placement::Local { a: pa, c: pc } => {
-                            let mut path_a = pp.clone();
-                            path_a.push(f("a"));
-                            let mut path_c = pp.clone();
-                            path_c.push(f("c"));
-                            let rel = |n: &str| {
-                                if n == "ground" {
-                                    Rel::Scope(r.scope)
-                                } else {
-                                    Rel::Body
-                                }
-                            };
-                            (
-                                FrameSrc::Attach(Box::new(CAttach {
-                                    rel: rel(&a),
-                                    pose: self.pose(pa, r.scope, r.file, &path_a),
-                                })),
-                                FrameSrc::Attach(Box::new(CAttach {
-                                    rel: rel(&c),
-                                    pose: self.pose(pc, r.scope, r.file, &path_c),
-                                })),
-                            )
-                        }
-                        Placement::Frames { a: fa, c: fc } => {
-                            let mut path_a = pp.clone();
-                            path_a.push(f("a"));
-                            let mut path_c = pp.clone();
-                            path_c.push(f("c"));
-                            (
-                                self.named_frame(r, fa, ra, &a, &path_a, &what, "a"),
-                                self.named_frame(r, fc, rc, &c, &path_c, &what, "c"),
-                            )
-                        }
-                    };
-                    let ps = sub("stiffness");
-                    let stiffness_loc = self.loc(r.file, &ps);
-                    let stiffness = match &stiffness {
-                        Stiffness::Diagonal(d) => {
-                            let mut p = ps.clone();
-                            p.push(ix(0));
-                            CMatrix::Diagonal(Box::new(self.values(d, r.scope, r.file, &p)))
-                        }
-                        Stiffness::Full(rows) => {
-                            self.matrix(rows, r.scope, r.file, &ps, &format!("{what}: stiffness"))
-                        }
-                    };
-                    let pd = sub("damping");
-                    let damping_loc = self.loc(r.file, &pd);
-                    let damping = match &damping {
-                        Damping::Diagonal(d) => {
-                            let mut p = pd.clone();
-                            p.push(ix(0));
-                            CDamping::Matrix(CMatrix::Diagonal(Box::new(self.values(d, r.scope, r.file, &p))))
-                        }
-                        Damping::Full(rows) => CDamping::Matrix(self.matrix(
-                            rows,
-                            r.scope,
-                            r.file,
-                            &pd,
-                            &format!("{what}: damping"),
-                        )),
-                        Damping::EqualRatio {
-                            reference,
-                            value,
-                            factors,
-                        } => {
-                            let mut p = pd.clone();
-                            p.push(f("value"));
-                            let value = self.field_value(value, r.scope, r.file, &p);
-                            let factors = factors.as_ref().map(|fs| {
-                                let mut p = pd.clone();
-                                p.push(f("factors"));
-                                Box::new(self.values(fs, r.scope, r.file, &p))
-                            });
-                            CDamping::EqualRatio {
-                                reference: reference.index(),
-                                value,
-                                factors,
-                            }
-                        }
-                        Damping::Ratio { zeta } => {
-                            let mut p = pd.clone();
-                            p.push(f("zeta"));
-                            CDamping::Ratio {
-                                zeta: self.field_value(zeta, r.scope, r.file, &p),
-                            }
-                        }
-                    };
+                    let (frame_a, frame_c) = self.bushing_placement(r, &placement, (&a, ra), (&c, rc), &what);
+                    let (stiffness, stiffness_loc) = self.bushing_stiffness(r, &stiffness, &what);
+                    let (damping, damping_loc) = self.bushing_damping(r, &damping, &what);
                     let preload = self.values(&preload, r.scope, r.file, &sub("preload"));
                     let rest = self.values(&rest, r.scope, r.file, &sub("rest"));
                     bushings.push(CBushing {
@@ -285,5 +185,124 @@ impl Linker {
             }
         }
         (bushings, springs)
+    }
+
+    /// Frames A and C of a bushing from its `placement`; `a` and `c` are the bodies as written
+    /// and as resolved.
+    fn bushing_placement(
+        &mut self,
+        r: &RawRef,
+        placement: &Placement,
+        (a, ra): (&str, BodyRef),
+        (c, rc): (&str, BodyRef),
+        what: &str,
+    ) -> (FrameSrc, FrameSrc) {
+        let pp = vec![f("elements"), ix(r.index), f("placement")];
+        match placement {
+            Placement::World(p) => {
+                let mut path = pp.clone();
+                path.push(ix(0));
+                let pose = self.pose(p, r.scope, r.file, &path);
+                let at = CAttach {
+                    rel: Rel::Scope(r.scope),
+                    pose,
+                };
+                (
+                    FrameSrc::Attach(Box::new(at.clone())),
+                    FrameSrc::Attach(Box::new(at)),
+                )
+            }
+            Placement::Local { a: pa, c: pc } => {
+                let mut path_a = pp.clone();
+                path_a.push(f("a"));
+                let mut path_c = pp.clone();
+                path_c.push(f("c"));
+                let rel = |n: &str| {
+                    if n == "ground" {
+                        Rel::Scope(r.scope)
+                    } else {
+                        Rel::Body
+                    }
+                };
+                (
+                    FrameSrc::Attach(Box::new(CAttach {
+                        rel: rel(a),
+                        pose: self.pose(pa, r.scope, r.file, &path_a),
+                    })),
+                    FrameSrc::Attach(Box::new(CAttach {
+                        rel: rel(c),
+                        pose: self.pose(pc, r.scope, r.file, &path_c),
+                    })),
+                )
+            }
+            Placement::Frames { a: fa, c: fc } => {
+                let mut path_a = pp.clone();
+                path_a.push(f("a"));
+                let mut path_c = pp.clone();
+                path_c.push(f("c"));
+                (
+                    self.named_frame(r, fa, ra, a, &path_a, what, "a"),
+                    self.named_frame(r, fc, rc, c, &path_c, what, "c"),
+                )
+            }
+        }
+    }
+
+    /// A bushing's stiffness matrix and where it is written.
+    fn bushing_stiffness(&mut self, r: &RawRef, stiffness: &Stiffness, what: &str) -> (CMatrix, Loc) {
+        let ps = vec![f("elements"), ix(r.index), f("stiffness")];
+        let stiffness_loc = self.loc(r.file, &ps);
+        let stiffness = match stiffness {
+            Stiffness::Diagonal(d) => {
+                let mut p = ps.clone();
+                p.push(ix(0));
+                CMatrix::Diagonal(Box::new(self.values(d, r.scope, r.file, &p)))
+            }
+            Stiffness::Full(rows) => self.matrix(rows, r.scope, r.file, &ps, &format!("{what}: stiffness")),
+        };
+        (stiffness, stiffness_loc)
+    }
+
+    /// A bushing's damping (a matrix or a rule deriving it) and where it is written.
+    fn bushing_damping(&mut self, r: &RawRef, damping: &Damping, what: &str) -> (CDamping, Loc) {
+        let pd = vec![f("elements"), ix(r.index), f("damping")];
+        let damping_loc = self.loc(r.file, &pd);
+        let damping = match damping {
+            Damping::Diagonal(d) => {
+                let mut p = pd.clone();
+                p.push(ix(0));
+                CDamping::Matrix(CMatrix::Diagonal(Box::new(self.values(d, r.scope, r.file, &p))))
+            }
+            Damping::Full(rows) => {
+                CDamping::Matrix(self.matrix(rows, r.scope, r.file, &pd, &format!("{what}: damping")))
+            }
+            Damping::EqualRatio {
+                reference,
+                value,
+                factors,
+            } => {
+                let mut p = pd.clone();
+                p.push(f("value"));
+                let value = self.field_value(value, r.scope, r.file, &p);
+                let factors = factors.as_ref().map(|fs| {
+                    let mut p = pd.clone();
+                    p.push(f("factors"));
+                    Box::new(self.values(fs, r.scope, r.file, &p))
+                });
+                CDamping::EqualRatio {
+                    reference: reference.index(),
+                    value,
+                    factors,
+                }
+            }
+            Damping::Ratio { zeta } => {
+                let mut p = pd.clone();
+                p.push(f("zeta"));
+                CDamping::Ratio {
+                    zeta: self.field_value(zeta, r.scope, r.file, &p),
+                }
+            }
+        };
+        (damping, damping_loc)
     }
 }
