@@ -63,6 +63,46 @@ pub enum ModalError {
     /// Eigen solver failure.
     #[error("eigen solver failed: {0}")]
     Eigen(String),
+    /// A declared axis of [`Axes`](crate::classify::Axes) is zero or not finite.
+    #[error("the {axis} axis {value:?} is zero or not finite")]
+    ZeroAxis {
+        /// Which axis (`"up"` or `"forward"`).
+        axis: &'static str,
+        /// The value given (world axes).
+        value: [f64; 3],
+    },
+    /// The declared up and forward axes are (anti)parallel.
+    #[error("the up axis {up:?} and the forward axis {forward:?} are parallel")]
+    ParallelAxes {
+        /// Up as given.
+        up: [f64; 3],
+        /// Forward as given.
+        forward: [f64; 3],
+    },
+    /// Mode shapes that do not belong to the linear model.
+    #[error("mode shapes have {rows} rows but the linear model has {dofs} coordinates")]
+    ShapeMismatch {
+        /// Rows of the shapes.
+        rows: usize,
+        /// Coordinates of the model.
+        dofs: usize,
+    },
+    /// A mode index past the last mode.
+    #[error("mode {index} (0-based) asked of {count} modes")]
+    ModeOutOfRange {
+        /// Index asked.
+        index: usize,
+        /// Number of modes.
+        count: usize,
+    },
+    /// A region tag names a body or element that the linear model lacks.
+    #[error("a region tag names {what} '{name}', which the linear model lacks")]
+    UnknownTagTarget {
+        /// `"body"` or `"element"`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
     /// No free degrees of freedom.
     #[error("the world has no free degrees of freedom")]
     NoDofs,
