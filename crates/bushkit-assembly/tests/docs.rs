@@ -1,5 +1,5 @@
 //! The minimal complete example of `docs/assembly-format.md` loads, resolves as the page says,
-//! builds and steps; so the page stays true.
+//! builds and steps within its energy budget; so the page stays true.
 
 use approx::assert_relative_eq;
 use bushkit_assembly::{Assembly, AssemblyFile};
@@ -47,19 +47,59 @@ fn minimal_example_loads_and_builds() {
     assert!(s.free_length > 0.1 && s.free_length < 0.2, "{}", s.free_length);
 
     let mut built = a.build().unwrap_or_else(|e| panic!("{e}"));
-    built.world.set_dt(1e-4);
+    let dt = 1e-4;
+    built.world.set_dt(dt);
     built.world.set_time_step_policy(TimeStepPolicy::Substep);
-    for _ in 0..50 {
+    // Energy budget of a release from rest, where only gravity is out of balance: what gravity
+    // gives up goes into motion, the elements, or their dampers,
+    // E(t) + ∫ dissipated power dt = E(0), and the dampers never give energy back.
+    let lower = built.handles.body("lower").unwrap_or_else(|| panic!("no lower"));
+    let y0 = built
+        .world
+        .body(lower)
+        .unwrap_or_else(|| panic!())
+        .center_of_mass()
+        .y;
+    let e0 = built.world.energy();
+    assert_eq!(e0.kinetic, 0.0, "released from rest");
+    let (mut dissipated, mut rate) = (0.0, e0.dissipation_rate);
+    let (mut worst, mut released) = (0.0_f64, 0.0_f64);
+    for _ in 0..500 {
         built.world.step().unwrap_or_else(|e| panic!("{e}"));
+        let e = built.world.energy();
+        assert!(e.dissipation_rate >= 0.0, "a damper gives energy back: {e:?}");
+        dissipated += 0.5 * (rate + e.dissipation_rate) * dt;
+        rate = e.dissipation_rate;
+        worst = worst.max((e.total() + dissipated - e0.total()).abs());
+        released = released.max(e0.gravity - e.gravity);
     }
+    let drop = y0
+        - built
+            .world
+            .body(lower)
+            .unwrap_or_else(|| panic!())
+            .center_of_mass()
+            .y;
+    println!("released {released:.3e} J, budget error {worst:.3e} J, lower drop {drop:.3e} m");
+    // The lower bushing carries both bodies' weight at k_y = 2e5 N/m: the bodies sink, by an
+    // amount of the order of m·g/k = 3·9.81/2e5 = 1.5e-4 m (at most twice that as they overshoot).
+    assert!(
+        drop > 0.0 && drop < 2.0 * 3.0 * 9.81 / 2e5,
+        "lower sank by {drop} m"
+    );
+    assert!(released > 0.0);
+    assert!(
+        worst < 1e-2 * released,
+        "energy budget off by {worst:.3e} J of {released:.3e} J released"
+    );
 }
 
 #[test]
 fn minimal_example_round_trips() {
     let text = example();
     let file = AssemblyFile::from_ron_str(&text, "example.ron").unwrap_or_else(|e| panic!("{e}"));
-    let again = AssemblyFile::from_ron_str(&file.to_ron_string().unwrap_or_default(), "example.ron")
-        .unwrap_or_else(|e| panic!("{e}"));
+    let text = file.to_ron_string().unwrap_or_else(|e| panic!("{e}"));
+    let again = AssemblyFile::from_ron_str(&text, "example.ron").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(again, file);
 }
 

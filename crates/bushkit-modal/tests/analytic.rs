@@ -65,6 +65,7 @@ fn single_body_six_frequencies_exact() {
         .map(|a| (k[a] / if a < 3 { m } else { i[a - 3] }).sqrt() / (2.0 * PI))
         .collect();
     expected.sort_by(f64::total_cmp);
+    assert_eq!(modes.modes.len(), expected.len(), "one mode per rigid-body DOF");
     for (mode, f) in modes.modes.iter().zip(&expected) {
         assert!(rel(mode.freq_hz, *f) < 1e-9, "{} vs {f}", mode.freq_hz);
     }
@@ -192,6 +193,10 @@ fn eigen_residuals_orthonormality_and_completeness() {
     let lin = linearize(&w, &eq).expect("lin");
     let modes = modes(&lin).expect("modes");
     let phi = &modes.shapes;
+    // Six free bodies and one rotation-locked body: 6·6 + 3 DOFs, one mode each.
+    assert_eq!(lin.n(), 39);
+    assert_eq!(modes.modes.len(), lin.n());
+    assert_eq!(phi.ncols(), lin.n());
     let mut worst_res: f64 = 0.0;
     for (c, m) in modes.modes.iter().enumerate() {
         let p = phi.column(c);
@@ -422,6 +427,12 @@ fn offset_rotated_frames_match_time_domain_within_half_percent() {
         }
         prev = x;
     }
+    // 20 periods give 19 or 20 upward crossings.
+    assert!(
+        crossings.len() >= 19,
+        "{} crossings in 20 periods",
+        crossings.len()
+    );
     let f_sim = (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0]);
     println!("linear {f:.5} Hz, rapier free vibration {f_sim:.5} Hz");
     assert!(rel(f_sim, f) < 5e-3, "{f_sim} vs {f}");

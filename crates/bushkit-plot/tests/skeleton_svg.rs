@@ -165,10 +165,47 @@ fn springs_are_zigzags_and_bushings_straight() {
     let svg = common::read_svg(&path);
     let lines = common::polylines(&svg, BLACK);
     // The zig-zag has 16 points; the ground hatching, the next longest, 12.
-    let zigzags = lines.iter().filter(|l| l.len() >= 16).count();
+    let zigzags: Vec<_> = lines.iter().filter(|l| l.len() >= 16).collect();
     let straight = lines.iter().filter(|l| l.len() == 2).count();
-    assert_eq!(zigzags, 1, "one spring");
+    assert_eq!(zigzags.len(), 1, "one spring");
     assert!(straight >= 3, "three bushings (and axis ticks)");
+
+    // The lateral view (z right, y up) of the column: ground and V1..V3 at i·(0.02, 0.1) m, so
+    // on the page at P0 + i·d with d 5 times as far up as right (equal aspect).
+    let bodies = common::circles(&svg, BLACK);
+    assert_eq!(bodies.len(), 3, "{bodies:?}");
+    let p = |i: usize| (bodies[i].0, bodies[i].1);
+    let d = (p(1).0 - p(0).0, p(1).1 - p(0).1);
+    assert!(d.0 > 0 && d.1 < 0, "up and forward: {d:?}");
+    assert!((d.1 + 5 * d.0).abs() <= 5, "dz : dy = 1 : 5, got {d:?}");
+    let near = |a: (i32, i32), b: (i32, i32)| (a.0 - b.0).abs() <= 1 && (a.1 - b.1).abs() <= 1;
+    assert!(
+        near(p(2), (p(1).0 + d.0, p(1).1 + d.1)),
+        "evenly spaced: {bodies:?}"
+    );
+    let ground = (p(0).0 - d.0, p(0).1 - d.1);
+    // A straight bushing joins each pair of neighbours, ground → V1 → V2 → V3.
+    let chain = [ground, p(0), p(1), p(2)];
+    for pair in chain.windows(2) {
+        assert!(
+            lines
+                .iter()
+                .any(|l| l.len() == 2 && near(l[0], pair[0]) && near(l[1], pair[1])),
+            "no bushing from {:?} to {:?} in {lines:?}",
+            pair[0],
+            pair[1]
+        );
+    }
+    // The spring runs from the anchor (z = 0.05 m = 2.5 steps of z, at the ground's height) to
+    // V3.
+    let zigzag = zigzags[0];
+    let anchor = (ground.0 + (2.5 * f64::from(d.0)).round() as i32, ground.1);
+    let (first, last) = (zigzag[0], zigzag[zigzag.len() - 1]);
+    assert!(
+        (first.0 - anchor.0).abs() <= 2 && (first.1 - anchor.1).abs() <= 1,
+        "spring starts at {first:?}, the anchor is at {anchor:?}"
+    );
+    assert!(near(last, p(2)), "spring ends at {last:?}, V3 is at {:?}", p(2));
 }
 
 #[test]
@@ -216,7 +253,12 @@ fn non_finite_nodes_and_frames_are_skipped() {
         let path = dir.join(format!("{name}.svg"));
         write_views_svg(&path, name, &skeleton, Some(&skeleton), &views(), (600, 400))
             .unwrap_or_else(|e| panic!("{name}: {e}"));
-        common::read_svg(&path);
+        let svg = common::read_svg(&path);
+        // Every body of the skeleton in both views, in grey underneath and red on top.
+        let n = skeleton.nodes.len();
+        assert_eq!(common::circles(&svg, GREY).len(), 2 * n, "{name}");
+        assert_eq!(common::circles(&svg, RED).len(), 2 * n, "{name}");
+        assert!(common::has_text(&svg, name), "{name}: title");
     }
 }
 
@@ -342,13 +384,22 @@ fn smallest_accepted_sizes_draw_without_panicking() {
     let many: Vec<(String, Skeleton)> = (0..12).map(|k| (format!("m{k}"), s.clone())).collect();
     let path = dir.join("small_grid.svg");
     write_mode_grid_svg(&path, "small", &many, &s, &views()[0], (720, 300)).expect("the minimum panel size");
-    common::read_svg(&path);
+    let svg = common::read_svg(&path);
+    // Twelve panels of three bodies each, all drawn, and each panel captioned.
+    assert_eq!(common::circles(&svg, RED).len(), 12 * 3);
+    assert_eq!(common::circles(&svg, GREY).len(), 12 * 3);
+    for k in 0..12 {
+        assert!(common::has_text(&svg, &format!("m{k}")), "caption m{k}");
+    }
     let path = dir.join("small_views.svg");
     write_views_svg(&path, "small", &s, Some(&s), &views(), (240, 180)).expect("the minimum panel size");
-    common::read_svg(&path);
+    let svg = common::read_svg(&path);
+    assert_eq!(common::circles(&svg, RED).len(), 2 * 3);
+    assert_eq!(common::circles(&svg, GREY).len(), 2 * 3);
     let path = dir.join("small_curve.svg");
     bushkit_plot::CurvePlot::new("small", "x", "y")
         .write_svg(&path, bushkit_plot::MIN_CURVE_SIZE)
         .expect("minimum");
-    common::read_svg(&path);
+    let svg = common::read_svg(&path);
+    assert!(common::has_text(&svg, "small"), "title");
 }
