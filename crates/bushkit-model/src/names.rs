@@ -16,16 +16,18 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
-/// The closest candidate within a third of the name's length (at least one edit); ties go to
-/// the alphabetically first, so the hint does not depend on the candidates' order.
+/// The closest candidate within a third of the name's length (at least one edit); among equally
+/// close ones the one whose length is nearest the name's, then the alphabetically first, so the
+/// hint does not depend on the candidates' order.
 #[must_use]
 pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    let limit = (name.chars().count() / 3).max(1);
+    let len = name.chars().count();
+    let limit = (len / 3).max(1);
     candidates
-        .map(|c| (edit_distance(name, c), c))
-        .filter(|(d, _)| *d <= limit)
+        .map(|c| (edit_distance(name, c), c.chars().count().abs_diff(len), c))
+        .filter(|(d, _, _)| *d <= limit)
         .min()
-        .map(|(_, c)| c)
+        .map(|(_, _, c)| c)
 }
 
 /// `" (did you mean `x`?)"` for the [`closest`] candidate, or empty.
@@ -58,5 +60,7 @@ mod tests {
         // A tie goes to the alphabetically first candidate, whatever the order.
         assert_eq!(closest("ab", ["ax", "ay"].into_iter()), Some("ax"));
         assert_eq!(closest("ab", ["ay", "ax"].into_iter()), Some("ax"));
+        // Equally close: the one of the name's length first.
+        assert_eq!(closest("fb", ["b", "fa"].into_iter()), Some("fa"));
     }
 }

@@ -2,7 +2,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use bushkit_assembly::{ModelBushing, ModelPose, ModelSpring};
+use bushkit_model::{ModelBushing, ModelPose, ModelSpring};
 use rapier3d_f64::glamx::DPose3;
 use roxmltree::Node;
 

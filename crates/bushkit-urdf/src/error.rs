@@ -1,6 +1,6 @@
 //! The crate's error type: every variant says where (file, line) and what (element, name).
 
-use bushkit_assembly::AssemblyError;
+use bushkit_model::ModelError;
 use thiserror::Error;
 
 /// Everything that can go wrong importing, exporting or building a URDF model.
@@ -64,9 +64,9 @@ pub enum UrdfError {
         /// What cannot be represented.
         message: String,
     },
-    /// The assembly crate or the core rejected the model while building the world.
+    /// The model or the core rejected the model while building the world.
     #[error("building the world: {0}")]
-    Build(#[from] AssemblyError),
+    Build(#[from] ModelError),
     /// A joint refers to a body that is not in the built world.
     #[error("joint `{joint}`: body `{body}` is not in the built world")]
     JointBody {

@@ -7,7 +7,9 @@
 use std::collections::HashSet;
 use std::fmt::Write as _;
 
-use bushkit_assembly::{Model, ModelBody, ModelBushing, ModelPose, ModelShape, ModelSpring};
+use bushkit_model::{
+    JointKind, Model, ModelBody, ModelBushing, ModelJoint, ModelPose, ModelShape, ModelSpring,
+};
 
 use crate::error::UrdfError;
 use crate::import::GRAVITY;
@@ -29,6 +31,8 @@ struct Plan<'m> {
     bushings: Vec<Bushing<'m>>,
     /// Something is attached to the ground: write a `ground` link welded to `world`.
     uses_ground: bool,
+    /// The joint whose child each body is (bodies without one are free or welded to `world`).
+    parent_joint: std::collections::HashMap<&'m str, &'m ModelJoint>,
 }
 
 fn export_err(kind: &'static str, name: &str, message: impl Into<String>) -> UrdfError {
@@ -133,6 +137,7 @@ fn plan(model: &Model) -> Result<Plan<'_>, UrdfError> {
             }
         }
     }
+    let parent_joint = joint_tree(model)?;
     let uses_ground = model
         .bushings
         .iter()
@@ -140,11 +145,219 @@ fn plan(model: &Model) -> Result<Plan<'_>, UrdfError> {
         || model
             .springs
             .iter()
-            .any(|s| s.body_a == "ground" || s.body_b == "ground");
+            .any(|s| s.body_a == "ground" || s.body_b == "ground")
+        || model.joints.iter().any(|j| j.parent == "ground");
     Ok(Plan {
         bushings,
         uses_ground,
+        parent_joint,
     })
+}
+
+/// Checks the joints against what both formats hold (a tree of joints whose child frame is the
+/// child body's frame, the child posed at the joint's zero) and maps each child body to its joint.
+fn joint_tree(model: &Model) -> Result<std::collections::HashMap<&str, &ModelJoint>, UrdfError> {
+    let mut parent_joint = std::collections::HashMap::new();
+    let err = |j: &ModelJoint, m: String| export_err("joint", &j.name, m);
+    for j in &model.joints {
+        let Some(child) = model.body(&j.child) else {
+            return Err(err(j, format!("child `{}` is not a body of the model", j.child)));
+        };
+        if j.parent != "ground" && model.body(&j.parent).is_none() {
+            return Err(err(j, format!("unknown parent body `{}`", j.parent)));
+        }
+        if child.fixed {
+            return Err(err(
+                j,
+                format!("child `{}` is fixed to the world as well", j.child),
+            ));
+        }
+        if parent_joint.insert(j.child.as_str(), j).is_some() {
+            return Err(err(
+                j,
+                format!(
+                    "body `{}` is the child of two joints (URDF and SDFormat hold a tree)",
+                    j.child
+                ),
+            ));
+        }
+        let child_from_joint = j.child_from_joint.to_pose();
+        if child_from_joint.translation.length() > 1e-12
+            || rotation_gap(child_from_joint.rotation, ModelPose::IDENTITY.to_pose().rotation) > 1e-12
+        {
+            return Err(err(
+                j,
+                "the joint frame is not the child body's frame (a link merged into the body); \
+                 export from the original file instead"
+                    .into(),
+            ));
+        }
+        let limits = match j.kind {
+            JointKind::Revolute { limits, .. } | JointKind::Prismatic { limits, .. } => limits,
+            _ => None,
+        };
+        if let Some(l) = limits
+            && !(l[0].is_finite() && l[1].is_finite())
+        {
+            return Err(err(
+                j,
+                format!("limits {l:?} are one-sided; both formats need two finite limits"),
+            ));
+        }
+        // The child must be where the joint at zero puts it.
+        let world_from_parent = if j.parent == "ground" {
+            ModelPose::IDENTITY.to_pose()
+        } else {
+            model
+                .body(&j.parent)
+                .map_or(ModelPose::IDENTITY.to_pose(), |p| p.assembly_from_body.to_pose())
+        };
+        let expected = world_from_parent * j.parent_from_joint.to_pose();
+        let actual = child.assembly_from_body.to_pose();
+        if (expected.translation - actual.translation).length() > 1e-9
+            || rotation_gap(expected.rotation, actual.rotation) > 1e-9
+        {
+            return Err(err(
+                j,
+                format!(
+                    "child `{}` is not at the joint's zero position; both formats pose it by the joint",
+                    j.child
+                ),
+            ));
+        }
+    }
+    // No loops: walking up from any body reaches the ground or a free body.
+    for b in &model.bodies {
+        let mut at = b.name.as_str();
+        for _ in 0..=model.joints.len() {
+            match parent_joint.get(at) {
+                Some(j) => at = j.parent.as_str(),
+                None => break,
+            }
+        }
+        if let Some(j) = parent_joint.get(at) {
+            return Err(err(j, format!("the joints form a loop through body `{at}`")));
+        }
+    }
+    Ok(parent_joint)
+}
+
+/// The angle (rad) of the rotation between two unit quaternions, accurate near zero (where
+/// `acos` of the dot product loses half the digits).
+fn rotation_gap(a: rapier3d_f64::glamx::glam::DQuat, b: rapier3d_f64::glamx::glam::DQuat) -> f64 {
+    let d = a.inverse() * b;
+    2.0 * d.xyz().length().min(1.0).asin()
+}
+
+/// The joint's type attribute in `format` (`URDF` or `SDFormat`), or why it has none.
+fn joint_type(j: &ModelJoint, sdf: bool) -> Result<&'static str, UrdfError> {
+    Ok(match j.kind {
+        JointKind::Fixed => "fixed",
+        JointKind::Revolute { limits: Some(_), .. } => "revolute",
+        JointKind::Revolute { limits: None, .. } => "continuous",
+        JointKind::Prismatic { .. } => "prismatic",
+        JointKind::Spherical if sdf => "ball",
+        JointKind::Spherical => {
+            return Err(export_err(
+                "joint",
+                &j.name,
+                "URDF has no ball joint that Drake reads; export as SDFormat",
+            ));
+        }
+    })
+}
+
+fn joint_axis_limits(j: &ModelJoint) -> (Option<[f64; 3]>, Option<[f64; 2]>) {
+    match j.kind {
+        JointKind::Revolute { axis, limits } | JointKind::Prismatic { axis, limits } => (Some(axis), limits),
+        JointKind::Fixed | JointKind::Spherical => (None, None),
+    }
+}
+
+fn urdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
+    let kind = joint_type(j, false)?;
+    if j.spring.is_some() {
+        return Err(export_err(
+            "joint",
+            &j.name,
+            "URDF has no joint spring; export as SDFormat (<spring_stiffness>)",
+        ));
+    }
+    let _ = writeln!(
+        out,
+        "  <joint name=\"{}\" type=\"{kind}\">\n    {}\n    <parent link=\"{}\"/>\n    <child link=\"{}\"/>",
+        xml_escape(&j.name),
+        origin(&j.parent_from_joint),
+        xml_escape(&j.parent),
+        xml_escape(&j.child)
+    );
+    let (axis, limits) = joint_axis_limits(j);
+    if let Some(a) = axis {
+        let _ = writeln!(out, "    <axis xyz=\"{}\"/>", num3(a));
+    }
+    if let Some(l) = limits {
+        let _ = writeln!(
+            out,
+            "    <limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
+            num(l[0]),
+            num(l[1])
+        );
+    }
+    if j.damping != 0.0 {
+        let _ = writeln!(out, "    <dynamics damping=\"{}\"/>", num(j.damping));
+    }
+    out.push_str("  </joint>\n");
+    Ok(())
+}
+
+fn sdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
+    let kind = joint_type(j, true)?;
+    let _ = writeln!(
+        out,
+        "    <joint name=\"{}\" type=\"{kind}\">\n      <parent>{}</parent>\n      <child>{}</child>",
+        xml_escape(&j.name),
+        xml_escape(&j.parent),
+        xml_escape(&j.child)
+    );
+    let (axis, limits) = joint_axis_limits(j);
+    if let Some(a) = axis {
+        let _ = writeln!(out, "      <axis>\n        <xyz>{}</xyz>", num3(a));
+        if let Some(l) = limits {
+            let _ = writeln!(
+                out,
+                "        <limit>\n          <lower>{}</lower>\n          <upper>{}</upper>\n        </limit>",
+                num(l[0]),
+                num(l[1])
+            );
+        }
+        if j.damping != 0.0 || j.spring.is_some() {
+            let _ = writeln!(out, "        <dynamics>");
+            if j.damping != 0.0 {
+                let _ = writeln!(out, "          <damping>{}</damping>", num(j.damping));
+            }
+            if let Some(s) = j.spring {
+                let _ = writeln!(
+                    out,
+                    "          <spring_stiffness>{}</spring_stiffness>\n          <spring_reference>{}</spring_reference>",
+                    num(s.stiffness),
+                    num(s.reference)
+                );
+            }
+            let _ = writeln!(out, "        </dynamics>");
+        }
+        let _ = writeln!(out, "      </axis>");
+    } else if j.damping != 0.0 || j.spring.is_some() {
+        return Err(export_err(
+            "joint",
+            &j.name,
+            format!(
+                "a {} joint has no coordinate for a damper or spring",
+                j.kind.label()
+            ),
+        ));
+    }
+    out.push_str("    </joint>\n");
+    Ok(())
 }
 
 fn header(model: &Model, out: &mut String, format: &str) {
@@ -327,7 +540,9 @@ fn spring_tags(s: &ModelSpring) -> Vec<DrakeTag> {
 ///
 /// # Errors
 /// [`UrdfError::Export`] naming the element for a non-diagonal K or C, a preload, a rest offset,
-/// `lock_rotations`, or a body named `world`/`ground`.
+/// `lock_rotations`, or a body named `world`/`ground`; for a joint URDF cannot hold (a ball
+/// joint, a joint spring, a joint frame that is not the child's frame, a loop, one-sided limits,
+/// a child away from the joint's zero).
 pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
     let plan = plan(model)?;
     let mut out = String::new();
@@ -371,6 +586,10 @@ pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
             }
         }
         let _ = writeln!(out, "  </link>");
+        if let Some(j) = plan.parent_joint.get(b.name.as_str()) {
+            urdf_joint(&mut out, j)?;
+            continue;
+        }
         let (suffix, kind) = if b.fixed {
             ("weld", "fixed")
         } else {
@@ -427,10 +646,11 @@ pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
 /// is the world) and `<inertial>`; free bodies need no joint, fixed bodies get a `fixed` joint
 /// to `world`; bushing frames are `<frame attached_to=...>` with their `<pose>` relative to the
 /// link; elements on the ground use a `ground` link welded to `world`. Bushings and springs use
-/// Drake's SDFormat syntax (values as element text).
+/// Drake's SDFormat syntax (values as element text). Joints are `<joint>`s with their axis
+/// (in the joint frame, which is the child link's), limits, damping and spring.
 ///
 /// # Errors
-/// As [`export_urdf`].
+/// As [`export_urdf`], except that ball joints and joint springs are written.
 pub fn export_sdf(model: &Model) -> Result<String, UrdfError> {
     let plan = plan(model)?;
     let mut out = String::new();
@@ -475,6 +695,9 @@ pub fn export_sdf(model: &Model) -> Result<String, UrdfError> {
             }
         }
         let _ = writeln!(out, "    </link>");
+        if let Some(j) = plan.parent_joint.get(b.name.as_str()) {
+            sdf_joint(&mut out, j)?;
+        }
         if b.fixed {
             let _ = writeln!(
                 out,

@@ -7,7 +7,7 @@
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
-use bushkit_assembly::{Model, ModelBody, ModelPose, ModelShape};
+use bushkit_model::{Model, ModelBody, ModelPose, ModelShape};
 use nalgebra::Matrix3;
 use rapier3d_f64::glamx::DPose3;
 use rapier3d_f64::glamx::glam::{DMat3, DVec3};
@@ -16,21 +16,20 @@ use urdf_rs::JointType;
 
 use crate::drake::{self, LinkPlacement};
 use crate::error::UrdfError;
-use crate::joint::{ColliderSpec, Geometry, JointKind, JointSpec};
+use crate::joint::{ColliderSpec, Geometry};
 use crate::math::{mat3_from_rows, mat3_rows, pose_from_xyz_rpy, suggest};
 use crate::xml::{self, Ctx, DRAKE_NS, is_urdf, scalar, tag};
+use bushkit_model::{JointKind, ModelJoint};
 
 /// Gravity of an imported model: URDF has none; Drake's default, −z.
 pub const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
-/// The result of an import: the model (bodies, bushings, springs), the joints the model cannot
-/// hold, the collision shapes it cannot hold, and every warning.
+/// The result of an import: the model (bodies, bushings, springs, joints), the collision shapes
+/// it cannot hold, and every warning.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Imported {
-    /// Bodies (one per link with mass), bushings and springs; gravity (0, 0, −9.81).
+    /// Bodies (one per link with mass), bushings, springs and joints; gravity (0, 0, −9.81).
     pub model: Model,
-    /// Fixed, revolute, continuous, prismatic (and spherical) joints between bodies.
-    pub joints: Vec<JointSpec>,
     /// Collision shapes not held by [`ModelBody::shape`].
     pub colliders: Vec<ColliderSpec>,
     /// `file:line:col: warning: ...` for everything ignored or approximated.
@@ -56,7 +55,7 @@ pub fn import_urdf_file(path: impl AsRef<Path>) -> Result<Imported, UrdfError> {
 /// See `docs/urdf.md` for the mapping. In short: links with mass become bodies posed by the
 /// joint tree at zero joint values; massless links are frames of the body they are welded to;
 /// `world` (and a `ground` link welded to it) is the ground; `floating` joints leave bodies
-/// free; other joints become [`JointSpec`]s; Drake's bushings and springs become bushkit's.
+/// free; other joints become the model's [`ModelJoint`]s; Drake's bushings and springs become bushkit's.
 ///
 /// # Errors
 /// Malformed XML, urdf-rs's errors, bad numbers, unknown names, duplicate names, joint loops,
@@ -91,10 +90,11 @@ pub fn import_urdf_str(text: &str, origin: &str) -> Result<Imported, UrdfError> 
         springs,
         inputs: Vec::new(),
         outputs: Vec::new(),
+        joints,
+        axes: None,
     };
     Ok(Imported {
         model,
-        joints,
         colliders,
         warnings: cx.warnings,
     })
@@ -699,6 +699,7 @@ fn bodies(
             fixed: tree.fixed_bodies.contains(&l.name),
             shape,
             collider,
+            tags: Vec::new(),
             source: node.map_or_else(|| cx.origin.to_owned(), |n| cx.source(n)),
         });
     }
@@ -731,7 +732,7 @@ fn joints(
     cx: &mut Ctx<'_, '_>,
     robot: &urdf_rs::Robot,
     tree: &Tree<'_, '_, '_>,
-) -> Result<Vec<JointSpec>, UrdfError> {
+) -> Result<Vec<ModelJoint>, UrdfError> {
     let mut out = Vec::new();
     let mut actuator_limits = Vec::new();
     for j in &robot.joints {
@@ -828,13 +829,15 @@ fn joints(
             continue;
         }
         let origin = pose_from_xyz_rpy(j.origin.xyz.0, j.origin.rpy.0);
-        out.push(JointSpec {
+        out.push(ModelJoint {
             name: j.name.clone(),
             kind,
             parent: parent.clone(),
             child: child.clone(),
             parent_from_joint: ModelPose::from_pose(&(tree.body_from_link(&j.parent.link) * origin)),
             child_from_joint: ModelPose::from_pose(&tree.body_from_link(&j.child.link)),
+            damping: 0.0,
+            spring: None,
             source: node.map_or_else(|| cx.origin.to_owned(), |n| cx.source(n)),
         });
     }

@@ -18,13 +18,13 @@
 //! * **Import** ([`import_urdf_str`], [`import_urdf_file`]): links with an `<inertial>` become
 //!   bodies (mass, COM at the inertial origin, tensor rotated into the link axes), posed by the
 //!   joint tree at zero joint values; `floating` joints leave them free; `fixed`, `revolute`,
-//!   `continuous`, `prismatic` joints become [`JointSpec`]s, built as rapier impulse joints;
+//!   `continuous`, `prismatic` joints become the model's [`ModelJoint`]s, built as rapier impulse joints;
 //!   `world`, and a `ground` link welded to it, are the ground; Drake's bushings and springs
 //!   become bushkit's with diagonal K and C in the order (x, y, z, rx, ry, rz) = (force
 //!   stiffness, torque stiffness). Gravity is (0, 0, −9.81) m/s². Everything not read is a
 //!   warning in [`Imported::warnings`].
-//! * **Export** ([`export_urdf`], [`export_sdf`]): a [`bushkit_assembly::Model`] as links on
-//!   floating joints (URDF) or posed links (SDFormat 1.9, which Drake loads with the poses;
+//! * **Export** ([`export_urdf`], [`export_sdf`]): a [`bushkit_model::Model`] as links on
+//!   its joints (free bodies on floating joints) (URDF) or posed links (SDFormat 1.9, which Drake loads with the poses;
 //!   Drake's URDF parser drops floating-joint origins).
 //!
 //! ## Drake's bushing and bushkit's
@@ -50,9 +50,10 @@ mod joint;
 mod math;
 mod xml;
 
-pub use build::Handles;
+pub use bushkit_model::Handles;
+pub use bushkit_model::{JointKind, JointSpring, ModelJoint};
 pub use error::{UnknownName, UrdfError};
 pub use export::{export_sdf, export_urdf};
 pub use import::{GRAVITY, Imported, import_urdf_file, import_urdf_str};
-pub use joint::{ColliderSpec, Geometry, JointKind, JointSpec};
+pub use joint::{ColliderSpec, Geometry};
 pub use xml::DRAKE_NS;

@@ -16,9 +16,9 @@ fn asset() -> Imported {
 #[test]
 fn imports_joints_with_axes_and_limits() {
     let imp = asset();
-    let names: Vec<_> = imp.joints.iter().map(|j| j.name.as_str()).collect();
+    let names: Vec<_> = imp.model.joints.iter().map(|j| j.name.as_str()).collect();
     assert_eq!(names, ["shoulder", "elbow"]);
-    let shoulder = &imp.joints[0];
+    let shoulder = &imp.model.joints[0];
     assert_eq!(
         (shoulder.parent.as_str(), shoulder.child.as_str()),
         ("base", "link1")
@@ -33,7 +33,7 @@ fn imports_joints_with_axes_and_limits() {
     assert_eq!(shoulder.parent_from_joint.translation, [0.0, 0.0, 0.05]);
     assert_eq!(shoulder.child_from_joint.translation, [0.0; 3]);
     assert_eq!(
-        imp.joints[1].kind,
+        imp.model.joints[1].kind,
         JointKind::Revolute {
             axis: [0.0, 1.0, 0.0],
             limits: Some([-2.0, 2.0])
@@ -75,7 +75,7 @@ fn revolute_joints_hold_while_the_arm_swings() {
         if step % 50 != 49 {
             continue;
         }
-        for j in &imp.joints {
+        for j in &imp.model.joints {
             let JointKind::Revolute { axis, .. } = j.kind else {
                 panic!("{}", j.name);
             };

@@ -1,7 +1,7 @@
 //! Model → URDF → model gives back every body, bushing and spring to 1e-12; the SDFormat export
-//! holds the same numbers; what Drake's elements cannot hold is refused by name.
+//! holds the same numbers (every pose to 1e-12, every mass, inertia, stiffness and damping exactly); what Drake's elements cannot hold is refused by name.
 
-use bushkit_assembly::{Model, ModelBody, ModelBushing, ModelPose, ModelShape, ModelSpring};
+use bushkit_model::{Model, ModelBody, ModelBushing, ModelPose, ModelShape, ModelSpring};
 use bushkit_urdf::{UrdfError, export_sdf, export_urdf, import_urdf_str};
 use rapier3d_f64::glamx::DPose3;
 use rapier3d_f64::glamx::glam::{DMat3, DQuat, DVec3};
@@ -88,6 +88,7 @@ fn model() -> Model {
             fixed: i == 4,
             shape: shapes[i].map(|s| s.0),
             collider: shapes[i].is_some_and(|s| s.1),
+            tags: Vec::new(),
             source: String::new(),
         })
         .collect();
@@ -154,6 +155,8 @@ fn model() -> Model {
         springs,
         inputs: Vec::new(),
         outputs: Vec::new(),
+        joints: Vec::new(),
+        axes: None,
     }
 }
 
@@ -248,13 +251,13 @@ fn urdf_round_trip_keeps_everything() {
     let m = model();
     let text = export_urdf(&m).expect("export");
     let back = import_urdf_str(&text, "round_trip.urdf").expect("import");
-    assert!(back.joints.is_empty(), "{:?}", back.joints);
+    assert!(back.model.joints.is_empty(), "{:?}", back.model.joints);
     assert!(back.colliders.is_empty(), "{:?}", back.colliders);
     assert!(back.warnings.is_empty(), "{:?}", back.warnings);
     assert_same(&m, &back.model);
     // The imported model builds.
     let (world, handles) = back.build().expect("build");
-    assert_eq!(handles.assembly.bodies.len(), 5);
+    assert_eq!(handles.bodies.len(), 5);
     assert_eq!(world.bushings.len(), 5);
     assert_eq!(world.springs.len(), 2);
 }
@@ -284,21 +287,55 @@ fn sdf_export_holds_the_poses_and_elements() {
             .unwrap_or("")
             .to_owned()
     };
+    let numbers = |text: &str| -> Vec<f64> {
+        text.split_whitespace()
+            .map(|s| s.parse().expect("number"))
+            .collect()
+    };
+    let links: Vec<_> = model_el.children().filter(|n| n.has_tag_name("link")).collect();
+    // Every body plus the ground link that the ground-attached elements use.
+    assert_eq!(links.len(), m.bodies.len() + 1);
     for b in &m.bodies {
-        let link = model_el
-            .children()
-            .find(|n| n.has_tag_name("link") && n.attribute("name") == Some(b.name.as_str()))
+        let link = links
+            .iter()
+            .find(|n| n.attribute("name") == Some(b.name.as_str()))
             .expect("link");
         close_pose(
             &b.name,
             &b.assembly_from_body,
-            &sdf_pose(&child_text(link, "pose")),
+            &sdf_pose(&child_text(*link, "pose")),
         );
         let inertial = link
             .children()
             .find(|n| n.has_tag_name("inertial"))
             .expect("inertial");
         assert_eq!(child_text(inertial, "mass").parse::<f64>().ok(), Some(b.mass));
+        assert_eq!(
+            numbers(&child_text(inertial, "pose")),
+            [b.com[0], b.com[1], b.com[2], 0.0, 0.0, 0.0],
+            "{} COM",
+            b.name
+        );
+        let tensor = inertial
+            .children()
+            .find(|n| n.has_tag_name("inertia"))
+            .expect("inertia");
+        let i = &b.inertia;
+        for (tag, want) in [
+            ("ixx", i[0][0]),
+            ("ixy", i[0][1]),
+            ("ixz", i[0][2]),
+            ("iyy", i[1][1]),
+            ("iyz", i[1][2]),
+            ("izz", i[2][2]),
+        ] {
+            assert_eq!(
+                child_text(tensor, tag).parse::<f64>().ok(),
+                Some(want),
+                "{} {tag}",
+                b.name
+            );
+        }
     }
     let welds: Vec<_> = model_el
         .children()
@@ -307,43 +344,71 @@ fn sdf_export_holds_the_poses_and_elements() {
         .collect();
     assert_eq!(welds, ["ground", "b4"]);
     let frames: Vec<_> = model_el.children().filter(|n| n.has_tag_name("frame")).collect();
-    assert_eq!(frames.len(), 10);
+    assert_eq!(frames.len(), 2 * m.bushings.len());
     let f = frames
         .iter()
         .find(|f| f.attribute("name") == Some("bush1_frameC"))
         .expect("frame");
     assert_eq!(f.attribute("attached_to"), Some("b1"));
-    close_pose(
-        "bush1 C",
-        &m.bushings[1].body_c_from_frame_c,
-        &sdf_pose(&child_text(*f, "pose")),
-    );
     fn drake(name: &str) -> (&str, &str) {
         (bushkit_urdf::DRAKE_NS, name)
     }
+    let drake_text = |n: roxmltree::Node<'_, '_>, tag: &str| {
+        n.children()
+            .find(|c| c.has_tag_name(drake(tag)))
+            .and_then(|c| c.text())
+            .unwrap_or_else(|| panic!("no drake:{tag}"))
+            .to_owned()
+    };
     let bushings: Vec<_> = model_el
         .children()
         .filter(|n| n.has_tag_name(drake("linear_bushing_rpy")))
         .collect();
-    assert_eq!(bushings.len(), 5);
-    let b2 = bushings[2];
-    let k: Vec<f64> = b2
-        .children()
-        .find(|n| n.has_tag_name(drake("bushing_force_stiffness")))
-        .and_then(|n| n.text())
-        .expect("force stiffness")
-        .split_whitespace()
-        .map(|s| s.parse().expect("number"))
-        .collect();
-    assert_eq!(
-        k,
-        (0..3).map(|i| m.bushings[2].stiffness[i][i]).collect::<Vec<_>>()
-    );
-    let springs = model_el
+    assert_eq!(bushings.len(), m.bushings.len());
+    for (el, b) in bushings.iter().zip(&m.bushings) {
+        assert_eq!(el.attribute("name"), Some(b.name.as_str()));
+        // Both frames are attached to the bushing's bodies at the bushing's frame poses.
+        for (tag, body, pose) in [
+            ("bushing_frameA", &b.body_a, &b.body_a_from_frame_a),
+            ("bushing_frameC", &b.body_c, &b.body_c_from_frame_c),
+        ] {
+            let name = drake_text(*el, tag);
+            let f = frames
+                .iter()
+                .find(|f| f.attribute("name") == Some(name.as_str()))
+                .unwrap_or_else(|| panic!("{}: no frame {name}", b.name));
+            assert_eq!(f.attribute("attached_to"), Some(body.as_str()), "{name}");
+            close_pose(&name, pose, &sdf_pose(&child_text(*f, "pose")));
+        }
+        let (k, c) = (&b.stiffness, &b.damping);
+        for (tag, want) in [
+            ("bushing_torque_stiffness", [k[3][3], k[4][4], k[5][5]]),
+            ("bushing_torque_damping", [c[3][3], c[4][4], c[5][5]]),
+            ("bushing_force_stiffness", [k[0][0], k[1][1], k[2][2]]),
+            ("bushing_force_damping", [c[0][0], c[1][1], c[2][2]]),
+        ] {
+            assert_eq!(numbers(&drake_text(*el, tag)), want, "{} {tag}", b.name);
+        }
+    }
+    let springs: Vec<_> = model_el
         .children()
         .filter(|n| n.has_tag_name(drake("linear_spring_damper")))
-        .count();
-    assert_eq!(springs, 2);
+        .collect();
+    assert_eq!(springs.len(), m.springs.len());
+    for (el, s) in springs.iter().zip(&m.springs) {
+        assert_eq!(el.attribute("name"), Some(s.name.as_str()));
+        assert_eq!(drake_text(*el, "linear_spring_damper_body_A"), s.body_a);
+        assert_eq!(drake_text(*el, "linear_spring_damper_body_B"), s.body_b);
+        assert_eq!(numbers(&drake_text(*el, "linear_spring_damper_p_AP")), s.point_a);
+        assert_eq!(numbers(&drake_text(*el, "linear_spring_damper_p_BQ")), s.point_b);
+        for (tag, want) in [
+            ("linear_spring_damper_free_length", s.free_length),
+            ("linear_spring_damper_stiffness", s.stiffness),
+            ("linear_spring_damper_damping", s.damping),
+        ] {
+            assert_eq!(numbers(&drake_text(*el, tag)), [want], "{} {tag}", s.name);
+        }
+    }
 }
 
 #[test]

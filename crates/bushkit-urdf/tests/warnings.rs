@@ -65,7 +65,7 @@ fn unsupported_tags_are_warned_about_with_their_line() {
     assert!(find(w, "joint `hinge` has no <limit>").contains("unlimited"));
     assert_eq!(w.len(), 10, "{w:#?}");
     // The planar joint is dropped: `a` is a free body; the revolute joint is kept, unlimited.
-    assert_eq!(imp.joints.len(), 1);
+    assert_eq!(imp.model.joints.len(), 1);
     assert_eq!(imp.model.bodies.len(), 2);
 }
 
