@@ -1,5 +1,6 @@
 //! Model → URDF → model gives back every body, bushing and spring to 1e-12; the SDFormat export
-//! holds the same numbers (every pose to 1e-12, every mass, inertia, stiffness and damping exactly); what Drake's elements cannot hold is refused by name.
+//! holds the same numbers (every pose to 1e-12, every mass, inertia, stiffness, damping and
+//! spring value exactly); what Drake's elements cannot hold is refused by name.
 
 use bushkit_model::{Model, ModelBody, ModelBushing, ModelPose, ModelShape, ModelSpring};
 use bushkit_urdf::{UrdfError, export_sdf, export_urdf, import_urdf_str};
