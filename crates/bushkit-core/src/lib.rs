@@ -6,7 +6,7 @@
 //!
 //! Every element gives its wrench, its energy and its exact Jacobians from one generic
 //! implementation (`f64` for stepping, dual numbers for the Jacobians): see [`element`].
-//! SI units throughout. The physics is documented in `docs/bushing.md`.
+//! SI units throughout. The physics is documented like a textbook in [`bushing`] (and [`spring`]).
 
 mod batch;
 pub mod bushing;

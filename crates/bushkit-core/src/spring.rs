@@ -1,9 +1,24 @@
-//! A point-to-point linear spring-damper with a free length.
+//! A point-to-point linear spring-damper with a free length (§9 of the [bushing](crate::bushing)
+//! textbook, whose frames, energy conventions and step loop it shares).
 //!
-//! Between point P on body a and point Q on body b, with `d = p_Q − p_P`, `L = |d|`, `u = d/L`:
-//! tension `T = k·(L − L₀) + c·L̇`, `L̇ = u·(v_Q − v_P)`; body a gets `+T·u` at P, body b `−T·u`
-//! at Q. Energy `U = ½k(L − L₀)²`, dissipation `c·L̇²`. The direction is undefined at `L = 0`:
-//! below 1e-12 m the spring transmits nothing (documented limitation).
+//! [`LinearSpring`] joins point P on body a to point Q on body b, each given in its body's frame
+//! ([`point_a`](LinearSpringBuilder::point_a), [`point_b`](LinearSpringBuilder::point_b)), in
+//! metres. With `d = p_Q − p_P`, `L = |d|` and `u = d/L`:
+//!
+//! ```text
+//! tension   T = k·(L − L₀) + c·L̇,      L̇ = u·(v_Q − v_P)          [N]
+//! body a:   +T·u at P               body b:   −T·u at Q
+//! energy    U = ½·k·(L − L₀)²   [J]      dissipation  P_d = c·L̇²   [W]
+//! ```
+//!
+//! with k \[N/m\], c \[N·s/m\] and L₀ \[m\]. Positive T pulls the points together. The force
+//! acts along the line PQ, so both force and moment balance hold. Below L = 10⁻¹² m the direction
+//! is undefined and the spring transmits nothing, so do not build zero-length springs between
+//! coincident points; use a bushing with translational stiffness only for that.
+//! [`LinearSpringBuilder::build`] requires k, c and L₀ to be finite and ≥ 0, and the points to be
+//! finite. A stretched spring also has a transverse (geometric) stiffness `|k·(L − L₀)|/L`; the
+//! stability estimate ([`World::stability`](crate::World::stability), §12 of the bushing
+//! textbook) includes it.
 
 use rapier3d_f64::dynamics::RigidBodyHandle;
 use rapier3d_f64::math::Vector;

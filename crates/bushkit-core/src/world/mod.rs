@@ -10,6 +10,63 @@
 //!   evaluation;
 //! * `stability`: [`World::stability`], the explicit stability estimate, and its cache;
 //! * `energy`: [`World::energy`] and [`Energy`].
+//!
+//! # Damping velocity, stability estimate, time-step policy (§12 of [`crate::bushing`], continued)
+//!
+//! **Which velocity the dampers see ([`WorldOptions::damping_velocity`]).** In symplectic Euler the
+//! velocity `v_n` that rapier stores at time `t_n` is the mean velocity over the previous step, so it
+//! lags the positions by half a step. A damper fed with it produces a force that is half a step late.
+//! This is an O(ζωh) error, which near resonance acts like an extra mass `c·h/2`.
+//!
+//! * [`DampingVelocity::HalfStep`] (the default) gives the elements `v_n + ½(v_n − v_{n−1})`, a
+//!   second-order estimate of the velocity at `t_n`, for both linear and angular velocities. It
+//!   changes δ̇ only, and so only the damping forces. Positions, and therefore the elastic forces,
+//!   are untouched. There is no history on the first step, after `prescribe`, or after
+//!   [`World::reset_velocity_history()`](World::reset_velocity_history), and the elements then see
+//!   rapier's velocity. Call `reset_velocity_history()` after setting velocities by hand in the
+//!   middle of a run.
+//! * [`DampingVelocity::Raw`] uses rapier's velocity as it is.
+//!
+//! **The estimate [`World::stability()`](World::stability).** The largest ω of the whole model is
+//! bounded with Gershgorin's theorem applied to the rows of M⁻¹K, body by body:
+//!
+//! * Each element reports an upper bound on what it presents ([`ForceElement::stiffness_bound`]). For
+//!   a bushing this is the largest absolute row sum of the translational and rotational rows of K and
+//!   C. For a spring it is k plus the geometric stiffness, and c. The element also reports the lever
+//!   arm from each body's centre of mass to its attachment point.
+//! * For each dynamic body, the bounds of the elements attached to it are summed. On the rotational
+//!   side, each translational bound is carried to the body's rotation by its lever arm r as `k_t·r²`.
+//! * The estimate is then `ω² ≤ 2·Σk/m` with the body's mass, and `ω² ≤ 2·Σk_r/I_min` with its
+//!   smallest principal moment of inertia, unless rotations are locked. The factor 2 is the
+//!   Gershgorin radius: the off-diagonal coupling to neighbours is at most the diagonal.
+//! * The damping sums give ζ for each candidate, and the smallest `h_crit` wins. With the default
+//!   `HalfStep` damping velocity the damping term counts double — the limit is
+//!   `h = (2/ω)(√(1+4ζ²) − 2ζ)` — because the mode that goes unstable alternates sign every step, so
+//!   the extrapolated velocity is 2v; with `Raw` it is `(2/ω)(√(1+ζ²) − ζ)`.
+//! * For a linear model, `bushkit_modal::critical_time_step` gives the same limit from the exact
+//!   modes (frequencies and modal damping ratios); the frequency sweeps use it.
+//!
+//! The result is a [`StabilityEstimate`]` { omega_max, critical_dt, element, body }`, naming the
+//! element and the body that set the limit. It is conservative (an upper bound on ω) for spring
+//! networks. It is evaluated at the configuration of the moment (lever arms, spring tension) and
+//! cached until an element set changes (insertion, removal or mutable access) or the number of bodies
+//! changes. **It does not notice changed masses or inertias**. Calling `stability()` computes a fresh
+//! estimate but does not refresh the cache that `step()` uses. After editing mass properties, touch
+//! an element set instead: any `get_mut` or `iter_mut` bumps its version.
+//!
+//! **[`TimeStepPolicy`]** ([`WorldOptions::time_step`]) decides what `step()` does when
+//! `dt > stability_safety · critical_dt` (`stability_safety` defaults to 1.0):
+//!
+//! * `Error` (the default) returns
+//!   [`CoreError::TimeStepTooLarge`]` { dt, limit, omega_max, element, body }`;
+//! * `Substep` takes `⌈dt / limit⌉` equal substeps, each a full rapier step with one solver
+//!   iteration;
+//! * `Unchecked` takes one step. Divergence is then caught only afterwards, as `Diverged`.
+//!
+//! [`World::substeps()`](World::substeps) tells you in advance which of these will happen. Outside
+//! `World`, [`ElementSet::apply`]`(&mut bodies)` applies one set's wrenches to a `RigidBodySet` and
+//! replaces the forces it wrote on its previous call, so other user forces on the same bodies
+//! survive.
 
 mod energy;
 mod options;
