@@ -67,11 +67,17 @@ fn total_mass_is_the_sum_of_the_parts() {
     assert_eq!(expected, 13.5);
 
     let built = seated.build().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(built.handles.bodies.len(), seated.model().bodies.len());
     let in_world: f64 = built
         .handles
         .bodies
         .iter()
-        .filter_map(|(_, h)| built.world.body(*h))
+        .map(|(name, h)| {
+            built
+                .world
+                .body(*h)
+                .unwrap_or_else(|| panic!("{name} not in the world"))
+        })
         .map(|rb| rb.mass())
         .sum();
     assert_relative_eq!(in_world, expected, max_relative = 1e-14);
@@ -149,7 +155,7 @@ fn named_frames_coincide_at_rest() {
     let pose = |n: &str| {
         m.body(n)
             .map(|b| b.assembly_from_body.to_pose())
-            .unwrap_or_default()
+            .unwrap_or_else(|| panic!("no body {n}"))
     };
     let wa = pose("right/lower") * j.body_a_from_frame_a.to_pose();
     let wc = pose("right/upper") * j.body_c_from_frame_c.to_pose();
@@ -182,6 +188,9 @@ fn composed_assembly_builds_and_steps() {
     }
     // Under gravity the seat sinks into its bushing.
     let seat = built.handles.body("seat").and_then(|h| built.world.body(h));
-    let y = seat.map(|rb| rb.position().translation.y).unwrap_or_default();
+    let y = seat
+        .map(|rb| rb.position().translation.y)
+        .unwrap_or_else(|| panic!("no seat in the world"));
+    println!("seat sank by {:.3e} m", 0.05 - y);
     assert!(y < 0.05, "seat at y = {y}");
 }

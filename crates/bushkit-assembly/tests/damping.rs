@@ -153,6 +153,7 @@ fn equal_ratio_factors_scale_each_axis_after_the_rule() {
         "damping: EqualRatio(reference: Rx, value: 0.5)),",
         "damping: EqualRatio(reference: Rx, value: 0.5, factors: (1, 1, 1, \"2 * 3\", 6, 0.5))),",
     );
+    assert_ne!(with_factors, SRC, "the test's edit applies");
     let plain = Assembly::from_str(SRC, "two.ron").unwrap_or_else(|e| panic!("{e}"));
     let scaled = Assembly::from_str(&with_factors, "two.ron").unwrap_or_else(|e| panic!("{e}"));
     let (_, c0) = diag(plain.model(), "g-b1");
@@ -165,6 +166,7 @@ fn equal_ratio_factors_scale_each_axis_after_the_rule() {
         "damping: EqualRatio(reference: Rx, value: 0.5)),",
         "damping: EqualRatio(reference: Rx, value: 0.5, factors: (1, 1, 1, -1, 1, 1))),",
     );
+    assert_ne!(bad, SRC, "the test's edit applies");
     let err = Assembly::from_str(&bad, "two.ron")
         .err()
         .map(|e| e.to_string())

@@ -36,6 +36,7 @@ fn top_level_parameter_change_reaches_the_include() {
     assert!((c(a.model()) / c(&before) - (5.0_f64 / 3.0).sqrt()).abs() < 1e-12);
     // Everything else is untouched.
     assert_eq!(a.model().bodies, before.bodies);
+    assert!(before.bushing("crossbar").is_some());
     assert_eq!(a.model().bushing("crossbar"), before.bushing("crossbar"));
 }
 

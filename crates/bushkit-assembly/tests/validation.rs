@@ -360,7 +360,7 @@ fn include_cycle() {
         Err(e) => e,
     };
     let b_path = data("cycle/b.assembly.ron");
-    let b = std::fs::read_to_string(&b_path).unwrap_or_default();
+    let b = std::fs::read_to_string(&b_path).unwrap_or_else(|e| panic!("{}: {e}", b_path.display()));
     let d = expect_error(
         &e,
         &b_path.display().to_string(),
@@ -501,7 +501,13 @@ fn every_problem_in_one_pass() {
 #[test]
 fn bad_files_never_panic() {
     // Every prefix of a valid file (and of a composed one) is an error, never a panic.
-    let chain = std::fs::read_to_string(data("compose/chain.assembly.ron")).unwrap_or_default();
+    let chain_path = data("compose/chain.assembly.ron");
+    let chain =
+        std::fs::read_to_string(&chain_path).unwrap_or_else(|e| panic!("{}: {e}", chain_path.display()));
+    assert!(
+        Assembly::from_str(&chain, F).is_ok(),
+        "the whole composed file loads"
+    );
     for text in [BASE, chain.as_str()] {
         let chars: Vec<(usize, char)> = text.char_indices().collect();
         for (i, _) in chars.iter().step_by(3) {

@@ -104,6 +104,12 @@ fn recovers_known_parameters_from_exact_targets() {
     asm.set_parameters(&[("k_low", 1.0), ("k_up", 1.0), ("c_scale", 1.0)])
         .expect("reset");
     let report = calibrate(&mut asm, &spec(values, None)).expect("calibrate");
+    let names: Vec<&str> = report.parameters.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["k_low", "k_up", "c_scale"],
+        "one result per parameter, in order"
+    );
     for (p, want) in report.parameters.iter().zip(truth) {
         let rel = (p.fitted / want - 1.0).abs();
         println!(
@@ -114,11 +120,13 @@ fn recovers_known_parameters_from_exact_targets() {
         assert!(p.constrained);
     }
     assert!(report.converged);
-    for t in &report.targets {
+    assert_eq!(report.targets.len(), 4, "one result per target");
+    for (i, t) in report.targets.iter().enumerate() {
         assert!(t.rel_error.abs() < 1e-8, "{t:?}");
-        if let Some(ok) = t.character_ok {
-            assert!(ok, "{t:?}");
-        }
+        // The two mode targets demand an axial mode, so their character is checked (and holds);
+        // the peak targets have none to check.
+        let want = if i < 2 { Some(true) } else { None };
+        assert_eq!(t.character_ok, want, "{t:?}");
     }
     // The asset keeps the fitted values.
     assert!((asm.parameter("k_low").expect("k_low") / truth[0] - 1.0).abs() < 1e-6);

@@ -65,6 +65,7 @@ fn sdof_linear_and_time_domain_match_the_analytic_transmissibility() {
     let tr = resp
         .transmissibility(input, Axis::Y, &out, Axis::Y, &freqs)
         .expect("frf");
+    assert_eq!(tr.len(), freqs.len(), "one value per frequency");
     for (f, t) in freqs.iter().zip(&tr) {
         let e = (t.norm() / analytic(*f) - 1.0).abs();
         assert!(
@@ -76,6 +77,8 @@ fn sdof_linear_and_time_domain_match_the_analytic_transmissibility() {
     }
     let spec = TimeSweepSpec::new("ground", Axis::Y, "mass", Axis::Y, 1.15, freqs.clone());
     let pts = time_sweep(&sdof, &lin, &eq, &spec).expect("time sweep");
+    let swept: Vec<f64> = pts.iter().map(|p| p.freq_hz).collect();
+    assert_eq!(swept, freqs, "one point per requested frequency, in order");
     let mut worst: f64 = 0.0;
     for p in &pts {
         let a = analytic(p.freq_hz);
@@ -179,6 +182,9 @@ fn multibody_time_domain_matches_linear_within_one_percent_on_the_paper_preset()
             .expect("frf");
         let spec = TimeSweepSpec::new("ground", ch, "T6", ch, 0.01, preset.freqs_hz.clone());
         let pts = time_sweep(&chain, &lin, &eq, &spec).expect("sweep");
+        assert!(!preset.freqs_hz.is_empty());
+        assert_eq!(tr.len(), preset.freqs_hz.len());
+        assert_eq!(pts.len(), preset.freqs_hz.len());
         for (p, t) in pts.iter().zip(&tr) {
             let e = (p.tr_harmonic / t.norm() - 1.0).abs();
             worst = worst.max(e);
@@ -212,6 +218,7 @@ fn bit_identical_with_one_and_two_threads() {
             .install(|| time_sweep(&chain, &lin, &eq, &spec).expect("sweep"))
     };
     let (a, b) = (run(1), run(2));
+    assert_eq!((a.len(), b.len()), (4, 4), "one point per frequency");
     for (p, q) in a.iter().zip(&b) {
         assert_eq!(p.tr.to_bits(), q.tr.to_bits());
         assert_eq!(p.tr_harmonic.to_bits(), q.tr_harmonic.to_bits());
