@@ -6,14 +6,14 @@ use bushkit_core::World;
 use ron::extensions::Extensions;
 use ron::ser::PrettyConfig;
 
-use crate::build::{Built, Handles};
 use crate::compile::{Program, Source, compile, suggest};
 use crate::error::{AssemblyError, Diagnostic, ResolveError};
 use crate::expr::Code;
-use crate::model::Model;
 use crate::resolve::resolve;
 use crate::schema::AssemblyFile;
 use crate::value::Value;
+use bushkit_model::Model;
+use bushkit_model::{Built, Handles};
 
 /// A loaded, validated and resolved assembly.
 ///
@@ -218,16 +218,16 @@ impl Assembly {
     /// # Errors
     /// As [`Model::build`].
     pub fn build(&self) -> Result<Built, AssemblyError> {
-        self.model.build()
+        Ok(self.model.build()?)
     }
 
     /// A world's current state as a flat assembly file (see [`Model::from_world`] and
-    /// [`Model::to_assembly_file`]).
+    /// [`AssemblyFile::from_model`]).
     ///
     /// # Errors
     /// As [`Model::from_world`].
     pub fn from_world(world: &World, handles: &Handles) -> Result<AssemblyFile, AssemblyError> {
-        Ok(Model::from_world(world, handles)?.to_assembly_file())
+        AssemblyFile::from_model(&Model::from_world(world, handles)?)
     }
 }
 

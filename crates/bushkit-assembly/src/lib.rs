@@ -2,8 +2,8 @@
 //!
 //! Assembly files for bushkit: rigid bodies, named frames, six-component bushings and point
 //! springs described in RON (`*.assembly.ron`), composed from other files, validated with
-//! positioned messages, resolved into a numbers-only [`Model`] and built into a
-//! [`bushkit_core::World`].
+//! positioned messages, resolved into a numbers-only [`Model`] (from the `bushkit-model` crate,
+//! re-exported here) and built into a [`bushkit_core::World`].
 //!
 //! ```no_run
 //! use bushkit_assembly::Assembly;
@@ -27,19 +27,17 @@ mod compile;
 mod error;
 pub mod expr;
 pub mod mass;
-mod model;
-mod pose;
 mod resolve;
 pub mod schema;
 mod span;
 mod value;
 
 pub use assembly::Assembly;
-pub use build::{Built, Handles};
-pub use error::{AssemblyError, Diagnostic, Severity};
-pub use model::{
-    Model, ModelBody, ModelBushing, ModelInput, ModelOutput, ModelParameter, ModelPose, ModelShape,
-    ModelSpring,
+pub use bushkit_model::{Built, Handles};
+pub use bushkit_model::{
+    JointKind, Model, ModelAxes, ModelBody, ModelBushing, ModelError, ModelInput, ModelJoint, ModelOutput,
+    ModelParameter, ModelPose, ModelShape, ModelSpring,
 };
+pub use error::{AssemblyError, Diagnostic, Severity};
 pub use schema::AssemblyFile;
 pub use value::{MatrixRows, ParamMap, Value};

@@ -13,11 +13,10 @@ use crate::compile::{
 };
 use crate::error::{MatrixDefect, ResolveError, Severity};
 use crate::mass::{damping_equal_ratio, damping_from_ratio, reduced_mass, spatial_mass_diagonal};
-use crate::model::{
+use bushkit_model::{
     Model, ModelBody, ModelBushing, ModelInput, ModelOutput, ModelParameter, ModelPose, ModelShape,
-    ModelSpring,
+    ModelSpring, mat3_rows, rpy_to_quat,
 };
-use crate::pose::{mat3_rows, rpy_to_quat};
 
 const AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 
@@ -260,6 +259,8 @@ impl Resolver<'_> {
             springs: springs.into_iter().collect::<Option<Vec<_>>>()?,
             inputs,
             outputs: outputs.into_iter().collect::<Option<Vec<_>>>()?,
+            joints: Vec::new(),
+            axes: p.axes,
         })
     }
 
@@ -304,6 +305,7 @@ impl Resolver<'_> {
             fixed: b.fixed,
             shape,
             collider: b.collider,
+            tags: b.tags.clone(),
             source: self.p.loc_string(b.loc),
         };
         Some((num, model))

@@ -60,6 +60,25 @@ pub struct AssemblyFile {
     /// Where responses are measured.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub outputs: Vec<Output>,
+    /// Tags of bodies, tag → body names as written in this file (an included file's bodies by
+    /// their name in the including file, prefix and all). Adds to each body's own `tags`.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub tags: std::collections::BTreeMap<String, Vec<String>>,
+    /// The model's up and forward directions in the assembly frame (analyses name motions by
+    /// them: vertical, fore-aft, lateral, roll, pitch, yaw). Only the top file's apply.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axes: Option<Axes>,
+}
+
+/// Declared directions: unit-less vectors in the assembly frame (normalised on reading);
+/// `forward` must be perpendicular to `up`; lateral is `up × forward`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axes {
+    /// Up, e.g. `(0.0, 0.0, 1.0)`.
+    pub up: [f64; 3],
+    /// Forward, e.g. `(1.0, 0.0, 0.0)`.
+    pub forward: [f64; 3],
 }
 
 impl AssemblyFile {
@@ -77,6 +96,8 @@ impl AssemblyFile {
             elements: Vec::new(),
             inputs: Vec::new(),
             outputs: Vec::new(),
+            tags: std::collections::BTreeMap::new(),
+            axes: None,
         }
     }
 }
@@ -177,6 +198,9 @@ pub struct Body {
     /// Also make `shape` a rapier collider (density 0: it never changes the mass).
     #[serde(default, skip_serializing_if = "is_false")]
     pub collider: bool,
+    /// Tags (e.g. the region the body belongs to): analyses group bodies by them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tags: Vec<String>,
 }
 
 /// Inertia about the centre of mass, kg·m².

@@ -17,14 +17,15 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 /// The closest candidate within a third of the name's length (at least one edit); among equally
-/// close ones the one whose length is nearest the name's, then the alphabetically first, so the
-/// hint does not depend on the candidates' order.
+/// close ones the one sharing the longest prefix with the name (typos sit late in a name more
+/// often than early), then the alphabetically first, so the hint does not depend on the
+/// candidates' order.
 #[must_use]
 pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    let len = name.chars().count();
-    let limit = (len / 3).max(1);
+    let limit = (name.chars().count() / 3).max(1);
+    let shared = |c: &str| name.chars().zip(c.chars()).take_while(|(a, b)| a == b).count();
     candidates
-        .map(|c| (edit_distance(name, c), c.chars().count().abs_diff(len), c))
+        .map(|c| (edit_distance(name, c), std::cmp::Reverse(shared(c)), c))
         .filter(|(d, _, _)| *d <= limit)
         .min()
         .map(|(_, _, c)| c)
@@ -60,7 +61,8 @@ mod tests {
         // A tie goes to the alphabetically first candidate, whatever the order.
         assert_eq!(closest("ab", ["ax", "ay"].into_iter()), Some("ax"));
         assert_eq!(closest("ab", ["ay", "ax"].into_iter()), Some("ax"));
-        // Equally close: the one of the name's length first.
+        // Equally close: the longest shared prefix first, then alphabetical.
         assert_eq!(closest("fb", ["b", "fa"].into_iter()), Some("fa"));
+        assert_eq!(closest("kk", ["kr", "k"].into_iter()), Some("k"));
     }
 }

@@ -144,6 +144,7 @@ pub(crate) struct CBody {
     pub fixed: bool,
     pub shape: Option<CShape>,
     pub collider: bool,
+    pub tags: Vec<String>,
 }
 
 #[derive(Clone, Debug)]
@@ -232,6 +233,8 @@ pub(crate) struct Program {
     pub springs: Vec<CSpring>,
     pub inputs: Vec<CInput>,
     pub outputs: Vec<COutput>,
+    /// The top file's declared axes, normalised (checked).
+    pub axes: Option<bushkit_model::ModelAxes>,
 }
 
 impl Program {

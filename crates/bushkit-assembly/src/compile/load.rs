@@ -60,6 +60,8 @@ pub(super) struct Compiler {
     pub(super) raw_elements: Vec<RawRef>,
     pub(super) raw_inputs: Vec<RawRef>,
     pub(super) raw_outputs: Vec<RawRef>,
+    /// One per file instance whose `tags` map is not empty.
+    pub(super) raw_tags: Vec<RawRef>,
     /// Prefixes of includes that failed to load: unknown names under them are not reported again.
     pub(super) broken_prefixes: Vec<String>,
     pub(super) diags: Vec<Pending>,
@@ -184,6 +186,7 @@ impl Compiler {
             spec.elements.len(),
             spec.inputs.len(),
             spec.outputs.len(),
+            usize::from(!spec.tags.is_empty()),
         );
         for (j, (name, value)) in params.into_iter().enumerate() {
             let path = [f("parameters"), ix(j)];
@@ -209,6 +212,7 @@ impl Compiler {
         push(&mut self.raw_elements, counts.2);
         push(&mut self.raw_inputs, counts.3);
         push(&mut self.raw_outputs, counts.4);
+        push(&mut self.raw_tags, counts.5);
     }
 
     pub(super) fn include(

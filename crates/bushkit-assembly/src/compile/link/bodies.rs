@@ -112,6 +112,7 @@ impl Linker {
                 fixed: b.fixed,
                 shape,
                 collider: b.collider,
+                tags: b.tags.clone(),
             });
         }
         out

@@ -8,6 +8,7 @@ mod frames;
 mod io;
 mod params;
 mod scopes;
+mod tags;
 
 use std::collections::HashMap;
 
@@ -40,7 +41,9 @@ impl Compiler {
             let loc = l.loc(0, &[f("gravity"), ix(k)]);
             l.value(v, 0, loc)
         });
-        let bodies = l.bodies(&self.raw_bodies);
+        let mut bodies = l.bodies(&self.raw_bodies);
+        l.tags(&self.raw_tags, &mut bodies);
+        let axes = top.axes.and_then(|a| l.axes(a));
         l.scope_grounds();
         let frames = l.frames(&self.raw_frames);
         let (bushings, springs) = l.elements(&self.raw_elements);
@@ -64,6 +67,7 @@ impl Compiler {
             springs,
             inputs,
             outputs,
+            axes,
         }
     }
 }
