@@ -3,7 +3,7 @@
 //! [`World::apply_forces`](crate::World::apply_forces) spends most of its time in elements. On
 //! x86-64 CPUs with AVX (detected at run time) bushings with diagonal K and C ([`LaneBatch`]) and
 //! point springs ([`SpringBatch`]) are evaluated [`LANES`] at a time in 256-bit registers by
-//! [`Batch::wrenches`]: transcriptions of the scalar `f64` evaluation (`bushing.rs`:
+//! [`Batch::wrenches`]: transcriptions of the scalar `f64` evaluation (`bushing/mod.rs`:
 //! `kinematics` and `bushing_wrench`; `spring.rs`: `generic_wrench`) that perform the same IEEE
 //! operations in the same order (no fused multiply-add), so that every lane is bit-identical to
 //! [`ForceElement::wrench`](crate::ForceElement::wrench) — the tests

@@ -25,7 +25,7 @@
 //! | `X_WA`, `X_WC` | poses of A and C in the world (they change with the bodies) | `world_from_a` |
 //! | Ao, Co | origins of A and C | `origin_c` |
 //! | `R_AC` | orientation of C relative to A | `world_from_aᵀ · world_from_c` |
-//! | `p_AoCo_A` | position of Co relative to Ao, in A's axes | `p` |
+//! | `p_AoCo_A` | position of Co relative to Ao, in A's axes | `p_ao_co_in_a` |
 //!
 //! Transforms read right to left: `X_WA = X_Wa · X_aA` ("world from A = world from body a · body a
 //! from A"). A vector's last subscript is the frame its components are in: `p_AoCo_A` is expressed
