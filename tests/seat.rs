@@ -59,6 +59,13 @@ fn rigid_seat_without_backrest_is_the_spine_alone() -> Result<()> {
     for axis in [Axis::Y, Axis::X, Axis::Z] {
         let on_seat = tr(&seated, "human/head", axis, &freqs)?;
         let alone = tr(&spine, "head", axis, &freqs)?;
+        assert_eq!((on_seat.len(), alone.len()), (freqs.len(), freqs.len()));
+        // A NaN ratio would never win the fold below: every |TR| must be a positive number.
+        assert!(
+            on_seat.iter().chain(&alone).all(|t| t.is_finite() && *t > 0.0),
+            "{} |TR| not positive and finite",
+            axis.label()
+        );
         let (worst, at) = on_seat
             .iter()
             .zip(&alone)
