@@ -11,18 +11,20 @@
 //! Coordinates are 6 per dynamic body (centre-of-mass translation and small rotation in world
 //! axes, minus locked axes); K includes the geometric stiffness of elements loaded by gravity or
 //! preload, and comes from the elements' exact Jacobians. Modes carry participation factors,
-//! effective masses, the relevance rule of Valentini & Pennestrì (2016) and a classification.
+//! effective masses and the relevance rule of Valentini & Pennestrì (2016).
 //!
 //! [`describe`] names each mode in generic words (vertical, pitch, fore-aft bending, torsion, …)
 //! relative to the `up`/`forward` [`Axes`] the model declares, with its region from the model's
-//! tags (see [`classify`]). It supersedes [`ModeKind`], [`Mode::region`] and [`body_region`],
-//! which assume y up and vertebra names and stay only until their callers have moved.
+//! tags (see [`classify`]); a study maps those words to its own vocabulary. [`analyze`] does it
+//! all for a [`bushkit_model::Model`]: build, operating point, linearization, modes, descriptions.
 
+pub mod analysis;
 pub mod classify;
 pub mod error;
 pub mod linear;
 pub mod modes;
 
+pub use analysis::{Analysis, AnalysisError, analyze, classify_options};
 pub use classify::{
     Axes, ClassifyOptions, DirectionShares, ModeDescription, Motion, describe, describe_mode,
 };
@@ -32,6 +34,6 @@ pub use linear::{
     equilibrium, linearize, linearize_with, residual,
 };
 pub use modes::{
-    DampedMode, Mode, ModeKind, ModeOptions, Modes, body_region, critical_time_step, damped_modes, modes,
-    modes_with, rigid_directions,
+    DampedMode, Mode, ModeOptions, Modes, critical_time_step, damped_modes, modes, modes_with,
+    rigid_directions,
 };

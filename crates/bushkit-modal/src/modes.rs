@@ -1,4 +1,5 @@
-//! Undamped modes, damped eigenvalues, participation factors, relevance and classification.
+//! Undamped modes, damped eigenvalues, participation factors and relevance. What a mode does
+//! (vertical, pitch, bending …) and where is [`crate::classify`], from the model's axes and tags.
 
 use bushkit_core::rapier::math::Vector;
 use nalgebra::{DMatrix, DVector};
@@ -14,9 +15,6 @@ pub struct ModeOptions {
     pub reference_point: Option<Vector>,
     /// ω² below this fraction of the largest ω² counts as a zero (rigid-body) mode.
     pub zero_tolerance: f64,
-    /// Which world axis is "up", "forward" and "lateral" for classification (indices 0..3).
-    /// `None`: up = opposite gravity (y if no gravity); forward = z if up is y, else x.
-    pub axes: Option<[usize; 3]>,
 }
 
 impl Default for ModeOptions {
@@ -24,42 +22,6 @@ impl Default for ModeOptions {
         Self {
             reference_point: None,
             zero_tolerance: 1e-12,
-            axes: None,
-        }
-    }
-}
-
-/// What a mode mainly does.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ModeKind {
-    /// Translation along the vertical axis.
-    Axial,
-    /// Translation/rotation in the sagittal (up–forward) plane, i.e. bending about the lateral axis.
-    SagittalBending,
-    /// Translation/rotation in the frontal (up–lateral) plane.
-    LateralBending,
-    /// Rotation about the vertical axis.
-    Torsion,
-    /// Mostly fore-aft translation without bending.
-    ForeAftTranslation,
-    /// Mostly lateral translation without bending.
-    LateralTranslation,
-    /// A zero-frequency mode.
-    RigidBody,
-}
-
-impl ModeKind {
-    /// Human-readable label.
-    pub fn label(self) -> &'static str {
-        match self {
-            ModeKind::Axial => "axial",
-            ModeKind::SagittalBending => "sagittal bending",
-            ModeKind::LateralBending => "lateral bending",
-            ModeKind::Torsion => "torsion",
-            ModeKind::ForeAftTranslation => "fore-aft translation",
-            ModeKind::LateralTranslation => "lateral translation",
-            ModeKind::RigidBody => "rigid body",
         }
     }
 }
@@ -82,12 +44,6 @@ pub struct Mode {
     pub eff_mass_fraction: [f64; 6],
     /// The paper's relevance rule per direction: |Γ| ≥ 1.2·mean over all modes.
     pub relevant_in: [bool; 6],
-    /// Dominant motion.
-    pub kind: ModeKind,
-    /// Dominant region (by strain energy per element, else by kinetic energy per body group).
-    pub region: String,
-    /// Share of kinetic energy per motion group: axial, sagittal, lateral, torsion.
-    pub energy_split: [f64; 4],
     /// Zero-frequency mode.
     pub rigid: bool,
 }
@@ -119,8 +75,6 @@ pub struct Modes {
     pub total_mass: [f64; 6],
     /// Reference point used for rotations.
     pub reference_point: Vector,
-    /// [up, forward, lateral] axis indices used for classification.
-    pub axes: [usize; 3],
 }
 
 /// Modes with default options.
@@ -190,34 +144,6 @@ fn default_reference(lin: &LinearModel) -> Vector {
     Vector::ZERO
 }
 
-fn classification_axes(lin: &LinearModel, opts: &ModeOptions) -> [usize; 3] {
-    if let Some(a) = opts.axes {
-        return a;
-    }
-    let g = lin.gravity;
-    let up = if g.length() > 0.0 {
-        let a = g.abs();
-        if a.x >= a.y && a.x >= a.z {
-            0
-        } else if a.y >= a.z {
-            1
-        } else {
-            2
-        }
-    } else {
-        1
-    };
-    let forward = if up == 1 {
-        2
-    } else if up == 2 {
-        0
-    } else {
-        2
-    };
-    let lateral = 3 - up - forward;
-    [up, forward, lateral]
-}
-
 /// Modes with options: generalised symmetric eigenproblem K φ = ω² M φ by block Cholesky of M.
 pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalError> {
     let n = lin.n();
@@ -263,8 +189,6 @@ pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalE
     for d in 0..6 {
         mean[d] = gamma.column(d).iter().map(|g| g.abs()).sum::<f64>() / n as f64;
     }
-    let axes = classification_axes(lin, opts);
-    let strain = strain_regions(lin);
     let mut out = Vec::with_capacity(n);
     for (c, &i) in order.iter().enumerate() {
         let lam = eig.eigenvalues[i];
@@ -289,12 +213,6 @@ pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalE
             };
             relevant[d] = mean[d] > 0.0 && gamma[(c, d)].abs() >= 1.2 * mean[d];
         }
-        let (kind, split) = if rigid {
-            (ModeKind::RigidBody, [0.0; 4])
-        } else {
-            classify_kind(lin, &phi, axes)
-        };
-        let region = classify_region(lin, &phi, &strain);
         out.push(Mode {
             index: c + 1,
             freq_hz: omega / (2.0 * std::f64::consts::PI),
@@ -303,9 +221,6 @@ pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalE
             participation,
             eff_mass_fraction: eff,
             relevant_in: relevant,
-            kind,
-            region,
-            energy_split: split,
             rigid,
         });
     }
@@ -314,7 +229,6 @@ pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalE
         shapes,
         total_mass: total,
         reference_point: reference,
-        axes,
     })
 }
 
@@ -338,176 +252,6 @@ fn dominant_bodies(lin: &LinearModel, phi: &DVector<f64>, count: usize) -> Vec<S
         .filter(|&i| per_body[i] > 0.0)
         .map(|i| lin.bodies[i].name.clone())
         .collect()
-}
-
-fn classify_kind(lin: &LinearModel, phi: &DVector<f64>, axes: [usize; 3]) -> (ModeKind, [f64; 4]) {
-    let [up, fwd, lat] = axes;
-    let e = energy_per_dof(lin, phi);
-    // axial, sagittal (fwd translation + rotation about lateral), frontal (lateral translation +
-    // rotation about forward), torsion (rotation about up).
-    let mut split = [0.0; 4];
-    let (mut t_fwd, mut t_lat) = (0.0, 0.0);
-    for (i, (_, axis)) in lin.dofs.iter().enumerate() {
-        let a = axis.index();
-        let x = e[i].abs();
-        if a == up {
-            split[0] += x;
-        } else if a == fwd {
-            split[1] += x;
-            t_fwd += x;
-        } else if a == lat {
-            split[2] += x;
-            t_lat += x;
-        } else if a - 3 == lat {
-            split[1] += x;
-        } else if a - 3 == fwd {
-            split[2] += x;
-        } else {
-            split[3] += x;
-        }
-    }
-    let s: f64 = split.iter().sum();
-    for x in &mut split {
-        *x /= s;
-    }
-    let t_fwd = t_fwd / s;
-    let t_lat = t_lat / s;
-    let top = (0..4).max_by(|&a, &b| split[a].total_cmp(&split[b])).unwrap_or(0);
-    // A plane motion that is nearly all translation with every body moving the same way is a
-    // translation mode, not bending.
-    let uniform = |axis: usize| {
-        let mut pos = 0.0;
-        let mut neg = 0.0;
-        for (i, (_, a)) in lin.dofs.iter().enumerate() {
-            if a.index() == axis {
-                if phi[i] >= 0.0 {
-                    pos += e[i].abs();
-                } else {
-                    neg += e[i].abs();
-                }
-            }
-        }
-        pos.min(neg) < 0.05 * (pos + neg)
-    };
-    let kind = match top {
-        0 => ModeKind::Axial,
-        1 if t_fwd > 0.9 * split[1] && uniform(fwd) => ModeKind::ForeAftTranslation,
-        1 => ModeKind::SagittalBending,
-        2 if t_lat > 0.9 * split[2] && uniform(lat) => ModeKind::LateralTranslation,
-        2 => ModeKind::LateralBending,
-        _ => ModeKind::Torsion,
-    };
-    (kind, split)
-}
-
-/// Region name of each body: by name convention (head, C*, T*, L*, sacrum, V_* / viscera) or
-/// "other".
-pub fn body_region(name: &str) -> &'static str {
-    let base = name.rsplit('/').next().unwrap_or(name);
-    let lower = base.to_ascii_lowercase();
-    let digit_after = |p: char| {
-        base.starts_with(p) && base.len() > 1 && base[1..].chars().next().is_some_and(|c| c.is_ascii_digit())
-    };
-    if lower.starts_with("head") || lower == "skull" {
-        "head"
-    } else if lower.starts_with("v_") || lower.starts_with("visc") {
-        "viscera"
-    } else if digit_after('C') {
-        "cervical"
-    } else if digit_after('T') {
-        "thoracic"
-    } else if digit_after('L') {
-        "lumbar"
-    } else if lower.starts_with("sacrum") || lower.starts_with("pelvis") {
-        "pelvis"
-    } else {
-        "other"
-    }
-}
-
-/// Per element: its region label (the base elements are "base").
-fn strain_regions(lin: &LinearModel) -> Vec<&'static str> {
-    lin.elements
-        .iter()
-        .map(|e| {
-            let is_base = e
-                .bodies
-                .iter()
-                .any(|b| b.is_none_or(|i| lin.bodies[i].base.is_some()));
-            if is_base {
-                return "base";
-            }
-            // Region of the upper/second body (frame C) unless it is "other".
-            let names: Vec<&str> = e
-                .bodies
-                .iter()
-                .flatten()
-                .map(|&i| body_region(&lin.bodies[i].name))
-                .collect();
-            if names.contains(&"viscera") {
-                "viscera"
-            } else {
-                names.iter().copied().find(|r| *r != "other").unwrap_or("other")
-            }
-        })
-        .collect()
-}
-
-fn element_strain(lin: &LinearModel, e: &crate::linear::ElementStiffness, phi: &DVector<f64>) -> f64 {
-    let mut q = [0.0; 12];
-    for (k, bi) in e.bodies.iter().enumerate() {
-        let Some(bi) = bi else { continue };
-        for a in 0..6 {
-            if let Some(d) = lin.bodies[*bi].dofs[a] {
-                q[6 * k + a] = phi[d];
-            }
-        }
-    }
-    let mut s = 0.0;
-    for i in 0..12 {
-        for j in 0..12 {
-            s += q[i] * e.stiffness[(i, j)] * q[j];
-        }
-    }
-    0.5 * s
-}
-
-fn classify_region(lin: &LinearModel, phi: &DVector<f64>, regions: &[&'static str]) -> String {
-    let order = [
-        "base", "head", "cervical", "thoracic", "lumbar", "pelvis", "viscera", "other",
-    ];
-    let mut share = [0.0; 8];
-    for (e, r) in lin.elements.iter().zip(regions) {
-        let s = element_strain(lin, e, phi).max(0.0);
-        if let Some(k) = order.iter().position(|o| o == r) {
-            share[k] += s;
-        }
-    }
-    let total: f64 = share.iter().sum();
-    if total <= 0.0 {
-        return "none".into();
-    }
-    for x in &mut share {
-        *x /= total;
-    }
-    if share[0] > 0.5 {
-        return "whole body on base".into();
-    }
-    let mut idx: Vec<usize> = (1..8).collect();
-    idx.sort_by(|&a, &b| share[b].total_cmp(&share[a]));
-    let (a, b) = (idx[0], idx[1]);
-    let adjacent = (a as i32 - b as i32).abs() == 1 && (2..=5).contains(&a) && (2..=5).contains(&b);
-    if share[b] > 0.3 && adjacent {
-        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-        let joined = match (order[lo], order[hi]) {
-            ("cervical", "thoracic") => "cervicothoracic",
-            ("thoracic", "lumbar") => "thoracolumbar",
-            ("lumbar", "pelvis") => "lumbopelvic",
-            _ => order[a],
-        };
-        return joined.into();
-    }
-    order[a].into()
 }
 
 /// The largest stable step of bushkit's explicit scheme for this linear model, from its modes:

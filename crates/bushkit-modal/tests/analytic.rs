@@ -114,9 +114,12 @@ fn two_dof_axial_chain_exact() {
         let found = modes
             .modes
             .iter()
-            .find(|m| rel(m.freq_hz, f) < 1e-9)
+            .position(|m| rel(m.freq_hz, f) < 1e-9)
             .expect("mode");
-        assert_eq!(found.kind, ModeKind::Axial, "{found:?}");
+        // Both bodies move along y, the default up without gravity: a motion along up, on the
+        // base (vertical) or stretching the chain (axial).
+        let d = describe_mode(&lin, &modes, found, &ClassifyOptions::default()).expect("describe");
+        assert!(matches!(d.motion, Motion::Vertical | Motion::Axial), "{d:?}");
     }
 }
 
