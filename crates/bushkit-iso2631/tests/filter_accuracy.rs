@@ -19,6 +19,11 @@ fn worst_error(weighting: Weighting, sample_rate_hz: f64, top_hz: f64) -> (f64, 
         let analog = weighting.magnitude(f).expect("valid frequency");
         let digital = filter.magnitude(f).expect("below Nyquist");
         let err = (digital / analog - 1.0).abs();
+        // A NaN would never be the worst below, and so would pass unseen.
+        assert!(
+            err.is_finite(),
+            "{weighting} fs {sample_rate_hz} Hz at {f} Hz: {digital} / {analog}"
+        );
         if err > worst.0 {
             worst = (err, f);
         }
