@@ -5,17 +5,14 @@
 //!
 //! * Modes are tracked by shape (MAC against the previous iterate), so a target stays attached to
 //!   the same physical mode while frequencies cross.
-//! * A target may also demand a mode character (kind, region, relevance direction), from the
-//!   modal classification.
+//! * A target may also demand a mode character (motion relative to the model's axes, relevance
+//!   direction), from the generic mode description of `bushkit-modal`.
 //! * The fit is regularised toward the starting (literature) values by a log-normal prior of
 //!   stated width, and the report gives sensitivities, the posterior covariance/correlation and
 //!   which parameters the targets do not constrain.
 
-use bushkit_assembly::{Assembly, AssemblyError, Built};
-use bushkit_modal::{
-    Axis, Equilibrium, EquilibriumOptions, LinearModel, ModalError, ModeKind, Modes, equilibrium, linearize,
-    modes,
-};
+use bushkit_assembly::{Assembly, AssemblyError};
+use bushkit_modal::{Axis, ModalError, ModeDescription, Modes, Motion};
 use bushkit_sweep::{LinearResponse, OutputPoint, SweepError};
 use nalgebra::{DMatrix, DVector};
 use thiserror::Error;
@@ -45,33 +42,17 @@ pub enum CalibrationError {
     Spec(String),
 }
 
-/// The pipeline result for one set of parameter values.
-pub struct Analysis {
-    /// The built world and its handles.
-    pub built: Built,
-    /// Operating point.
-    pub eq: Equilibrium,
-    /// Linear model.
-    pub lin: LinearModel,
-    /// Modes.
-    pub modes: Modes,
-}
+pub use bushkit_modal::Analysis;
 
-/// Build, find the equilibrium (with gravity, or the posture as given), linearize, compute modes.
+/// Build, find the equilibrium (with gravity, or the posture as given), linearize, compute and
+/// describe the modes of the assembly's current model ([`bushkit_modal::analyze`]).
+///
+/// # Errors
+/// The model's build errors, or the modal analysis's.
 pub fn analyze(asm: &Assembly, gravity: bool) -> Result<Analysis, CalibrationError> {
-    let built = asm.build()?;
-    let eq = if gravity {
-        equilibrium(&built.world, &EquilibriumOptions::default())?
-    } else {
-        Equilibrium::current(&built.world, false)
-    };
-    let lin = linearize(&built.world, &eq)?;
-    let modes = modes(&lin)?;
-    Ok(Analysis {
-        built,
-        eq,
-        lin,
-        modes,
+    bushkit_modal::analyze(asm.model(), gravity).map_err(|e| match e {
+        bushkit_modal::AnalysisError::Model(m) => CalibrationError::Assembly(m.into()),
+        bushkit_modal::AnalysisError::Modal(m) => CalibrationError::Modal(m),
     })
 }
 
@@ -96,8 +77,9 @@ pub struct ParameterSpec {
 pub struct ModeSelector {
     /// Pick, at the start, the mode nearest this frequency among those that pass the filters \[Hz\].
     pub near_hz: f64,
-    /// Required kind (`torsion`, `sagittal_bending`, …), checked at the end too.
-    pub kind: Option<ModeKind>,
+    /// Required motion (`yaw`, `fore_aft_bending`, `axial`, … — [`Motion`], named relative to
+    /// the model's declared axes), checked at the end too.
+    pub kind: Option<Motion>,
     /// Required relevance (paper's rule) in this direction.
     pub relevant_in: Option<Axis>,
     /// Required effective modal mass fraction (0..1) in a direction, e.g. `(y, 0.05)`.
@@ -234,7 +216,7 @@ struct Tracking {
 struct Evaluation {
     achieved: Vec<f64>,
     shapes: Vec<Option<DVector<f64>>>,
-    modes_info: Vec<Option<(usize, ModeKind, bool)>>,
+    modes_info: Vec<Option<(usize, Motion, bool)>>,
 }
 
 fn mac(m: &DMatrix<f64>, a: &DVector<f64>, b: &DVector<f64>) -> f64 {
@@ -245,9 +227,9 @@ fn mac(m: &DMatrix<f64>, a: &DVector<f64>, b: &DVector<f64>) -> f64 {
     ab * ab / (aa * bb)
 }
 
-fn matches(m: &bushkit_modal::Mode, sel: &ModeSelector) -> bool {
+fn matches(m: &bushkit_modal::Mode, d: &ModeDescription, sel: &ModeSelector) -> bool {
     !m.rigid
-        && sel.kind.is_none_or(|k| m.kind == k)
+        && sel.kind.is_none_or(|k| d.motion == k)
         && sel.relevant_in.is_none_or(|a| m.relevant_in[a.index()])
         && sel
             .min_eff_mass
@@ -257,8 +239,14 @@ fn matches(m: &bushkit_modal::Mode, sel: &ModeSelector) -> bool {
             .is_none_or(|(lo, hi)| m.freq_hz >= lo && m.freq_hz <= hi)
 }
 
-fn select_mode(modes: &Modes, sel: &ModeSelector) -> Option<usize> {
-    let candidates = modes.modes.iter().enumerate().filter(|(_, m)| matches(m, sel));
+fn select_mode(modes: &Modes, descriptions: &[ModeDescription], sel: &ModeSelector) -> Option<usize> {
+    let candidates = modes
+        .modes
+        .iter()
+        .zip(descriptions)
+        .enumerate()
+        .filter(|(_, (m, d))| matches(m, d, sel))
+        .map(|(i, (m, _))| (i, m));
     match sel.most_relevant_in {
         Some(a) => candidates
             .max_by(|(_, x), (_, y)| {
@@ -377,7 +365,7 @@ fn evaluate(
                         }),
                     // No mode has the character asked for: report the nearest one in
                     // frequency (its `character_ok` is then false) rather than fail.
-                    None => select_mode(&an.modes, sel).or_else(|| {
+                    None => select_mode(&an.modes, &an.descriptions, sel).or_else(|| {
                         (0..an.modes.modes.len())
                             .filter(|&i| !an.modes.modes[i].rigid)
                             .min_by(|&i, &j| {
@@ -395,11 +383,12 @@ fn evaluate(
                 let m = &an.modes.modes[i];
                 achieved.push(m.freq_hz);
                 shapes.push(Some(an.modes.shapes.column(i).into_owned()));
-                let ok = matches(m, sel)
+                let d = &an.descriptions[i];
+                let ok = matches(m, d, sel)
                     && sel
                         .most_relevant_in
-                        .is_none_or(|_| select_mode(&an.modes, sel) == Some(i));
-                modes_info.push(Some((m.index, m.kind, ok)));
+                        .is_none_or(|_| select_mode(&an.modes, &an.descriptions, sel) == Some(i));
+                modes_info.push(Some((m.index, d.motion, ok)));
             }
             TargetKind::PeakFrequency(p) => {
                 achieved.push(peak(&resp, p, &spec.freq_grid_hz)?.0);

@@ -3,7 +3,7 @@
 
 use bushkit_assembly::Assembly;
 use bushkit_calibrate::*;
-use bushkit_modal::{Axis, ModeKind};
+use bushkit_modal::{Axis, Motion};
 
 const MODEL: &str = r#"
 #![enable(implicit_some)]
@@ -32,9 +32,11 @@ Assembly(
 
 fn spec(values: [f64; 4], prior: Option<f64>) -> CalibrationSpec {
     let grid: Vec<f64> = (1..=600).map(|i| 0.05 * i as f64).collect();
-    let axial = |near: f64| ModeSelector {
+    // Both modes move along y, the default up: the lower one with the chain in phase on its
+    // seat (vertical), the upper one stretching the spine bushing (axial).
+    let axial = |near: f64, motion: Motion| ModeSelector {
         near_hz: near,
-        kind: Some(ModeKind::Axial),
+        kind: Some(motion),
         relevant_in: None,
         min_eff_mass: None,
         window_hz: None,
@@ -60,13 +62,13 @@ fn spec(values: [f64; 4], prior: Option<f64>) -> CalibrationSpec {
         targets: vec![
             Target {
                 name: "axial 1".into(),
-                kind: TargetKind::ModeFrequency(axial(8.0)),
+                kind: TargetKind::ModeFrequency(axial(8.0, Motion::Vertical)),
                 value: values[0],
                 sigma: 0.01,
             },
             Target {
                 name: "axial 2".into(),
-                kind: TargetKind::ModeFrequency(axial(20.0)),
+                kind: TargetKind::ModeFrequency(axial(20.0, Motion::Axial)),
                 value: values[1],
                 sigma: 0.01,
             },
