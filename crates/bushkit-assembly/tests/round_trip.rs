@@ -18,7 +18,7 @@ fn files() -> Vec<(String, String)> {
         let path = data(p);
         (
             path.display().to_string(),
-            std::fs::read_to_string(&path).unwrap_or_default(),
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
         )
     })
     .collect()
@@ -44,8 +44,8 @@ fn awkward_numbers_survive() {
     let text = r#"Assembly(name: "n", gravity: (1e-300, 0.1, -9.80665),
         parameters: { "tiny": 5e-324, "big": 1.7976931348623157e308, "third": 0.3333333333333333, "e": "2 * third" })"#;
     let parsed = AssemblyFile::from_ron_str(text, "n.ron").unwrap_or_else(|e| panic!("{e}"));
-    let again = AssemblyFile::from_ron_str(&parsed.to_ron_string().unwrap_or_default(), "n.ron")
-        .unwrap_or_else(|e| panic!("{e}"));
+    let written = parsed.to_ron_string().unwrap_or_else(|e| panic!("{e}"));
+    let again = AssemblyFile::from_ron_str(&written, "n.ron").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(again, parsed);
     assert_eq!(
         again.parameters.get("tiny").and_then(|v| v.as_number()),
@@ -143,13 +143,15 @@ fn world_state_is_written_back() {
     // At rest the world is the model.
     let m0 = Model::from_world(&built.world, &built.handles).unwrap_or_else(|e| panic!("{e}"));
     assert_models_close(a.model(), &m0);
-    // Move a body and change a bushing in the world; the export follows.
+    // Move a body in the world; the export follows.
     let h = built.handles.body("seat").unwrap_or_else(|| panic!());
-    if let Some(rb) = built.world.body_mut(h) {
-        let mut p = *rb.position();
-        p.translation.y += 0.01;
-        rb.set_position(p, true);
-    }
+    let rb = built
+        .world
+        .body_mut(h)
+        .unwrap_or_else(|| panic!("no seat in the world"));
+    let mut p = *rb.position();
+    p.translation.y += 0.01;
+    rb.set_position(p, true);
     let file = Assembly::from_world(&built.world, &built.handles).unwrap_or_else(|e| panic!("{e}"));
     let text = file.to_ron_string().unwrap_or_else(|e| panic!("{e}"));
     let back = Assembly::from_str(&text, "world.ron").unwrap_or_else(|e| panic!("{e}\n{text}"));
@@ -157,11 +159,19 @@ fn world_state_is_written_back() {
         .model()
         .body("seat")
         .map(|b| b.assembly_from_body.translation[1]);
-    assert_relative_eq!(y.unwrap_or_default(), 0.06, epsilon = 1e-15);
+    assert_relative_eq!(y.unwrap_or_else(|| panic!("no seat")), 0.06, epsilon = 1e-15);
+    // Updating the model keeps what the world does not hold: outputs, shapes, sources.
+    assert!(
+        a.model()
+            .body("seat")
+            .is_some_and(|b| b.shape.is_some() && !b.source.is_empty())
+    );
     let kept = a
         .model()
         .updated_from_world(&built.world, &built.handles)
         .unwrap_or_else(|e| panic!("{e}"));
+    let moved = kept.body("seat").map(|b| b.assembly_from_body.translation[1]);
+    assert_relative_eq!(moved.unwrap_or_else(|| panic!("no seat")), 0.06, epsilon = 1e-15);
     assert_eq!(kept.outputs, a.model().outputs);
     assert_eq!(
         kept.body("seat").and_then(|b| b.shape),
