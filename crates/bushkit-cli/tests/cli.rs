@@ -206,11 +206,27 @@ fn modes_table_and_plots() {
     );
     for i in 1..=4 {
         let svg = std::fs::read_to_string(dir.join(format!("mode_{i:02}.svg"))).expect("mode SVG");
-        assert!(svg.starts_with("<svg") || svg.contains("<svg"), "mode {i}");
+        assert!(
+            svg.contains("<svg") && svg.trim_end().ends_with("</svg>"),
+            "mode {i}"
+        );
         assert!(
             svg.contains("lateral (z–y)") && svg.contains("frontal (x–y)"),
             "mode {i}"
         );
+        // Each of the three bodies in both views, deformed (red) over undeformed (grey).
+        for colour in ["#FF0000", "#969696"] {
+            let bodies = svg
+                .split("<circle")
+                .skip(1)
+                .filter(|rest| {
+                    rest.split('>')
+                        .next()
+                        .is_some_and(|tag| tag.contains(&format!("stroke=\"{colour}\"")))
+                })
+                .count();
+            assert_eq!(bodies, 2 * 3, "mode {i}: {colour} bodies");
+        }
     }
     assert!(!dir.join("mode_05.svg").exists());
 }
@@ -463,6 +479,11 @@ fn export_urdf_and_sdf() {
     assert_eq!(urdf.matches("<drake:linear_bushing_rpy").count(), 3);
     let sdf = ok(&["export", &chain, "--to", "sdf"]);
     assert!(sdf.contains("<sdf"), "{sdf}");
+    for name in ["pelvis", "trunk", "head"] {
+        assert!(sdf.contains(&format!("<link name=\"{name}\">")), "{name}");
+    }
+    assert_eq!(sdf.matches("<drake:linear_bushing_rpy").count(), 3);
+    assert_eq!(sdf.matches("<drake:linear_spring_damper ").count(), 1, "{sdf}");
     // What Drake cannot hold is refused by name, not dropped.
     let err = fails(&["export", &data("preloaded.assembly.ron"), "--to", "urdf"], 1);
     assert!(err.contains("block-ground") && err.contains("preload"), "{err}");
