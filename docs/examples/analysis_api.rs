@@ -1,7 +1,7 @@
 // The walk-through of docs/analysis-api.md, shown there verbatim and run by
 // `cargo test --release -p bushkit-cli --test docs_examples` from the repository root.
 use bushkit_assembly::Assembly;
-use bushkit_modal::{Axis, Equilibrium, EquilibriumOptions, equilibrium, linearize, modes};
+use bushkit_modal::{Axis, Equilibrium, EquilibriumOptions, classify_options, describe, equilibrium, linearize, modes};
 use bushkit_sweep::{LinearResponse, OutputPoint, TimeSweepSpec, time_sweep};
 
 /// Load → build → operating point → linearize → modes → linear response → time sweep, on the
@@ -24,14 +24,18 @@ fn quickstart_analysis() -> anyhow::Result<(f64, f64)> {
     // 4. Linearize there: M, K (with the geometric stiffness of loaded elements), C, base coupling.
     let lin = linearize(&built.world, &eq)?;
 
-    // 5. Undamped modes, lowest first, with damping ratio, effective masses and classification.
+    // 5. Undamped modes, lowest first, with damping ratio and effective masses; their
+    //    description (vertical, pitch, bending, …) from the model's declared axes and tags.
+    //    (`bushkit_modal::analyze(asm.model(), gravity)` does steps 2–5 in one call.)
     let m = modes(&lin)?;
-    let axial = m
+    let described = describe(&lin, &m, &classify_options(asm.model())?)?;
+    let (axial, what) = m
         .modes
         .iter()
-        .find(|mode| mode.relevant_in[Axis::Y.index()])
+        .zip(&described)
+        .find(|(mode, _)| mode.relevant_in[Axis::Y.index()])
         .expect("a vertical mode");
-    println!("vertical mode {:.3} Hz ({})", axial.freq_hz, axial.kind.label());
+    println!("vertical mode {:.3} Hz ({})", axial.freq_hz, what.motion.label());
 
     // 6. Linear response: transmissibility from the ground to the sensor's centre of mass [-] ...
     let resp = LinearResponse::new(&lin);

@@ -2,19 +2,18 @@
 
 use anyhow::{Result, anyhow};
 use bushkit_assembly::Assembly;
-use bushkit_calibrate::{Analysis, CalibrationError, analyze};
-use bushkit_modal::ModalError;
+use bushkit_modal::{Analysis, AnalysisError, ModalError, analyze};
 
 use crate::cli::Gravity;
 
-/// Build, operating point (per `gravity`), linearize, modes: the pipeline of
-/// [`bushkit_calibrate::analyze`], so the CLI and the calibration see the same model.
+/// Build, operating point (per `gravity`), linearize, modes and their descriptions: the
+/// pipeline of [`bushkit_modal::analyze`], which the calibration uses too.
 pub fn linear_analysis(asm: &Assembly, gravity: Gravity) -> Result<Analysis> {
-    analyze(asm, gravity.is_on()).map_err(|e| explain(e, gravity))
+    analyze(asm.model(), gravity.is_on()).map_err(|e| explain(e, gravity))
 }
 
-fn explain(e: CalibrationError, gravity: Gravity) -> anyhow::Error {
-    let CalibrationError::Modal(modal) = &e else {
+fn explain(e: AnalysisError, gravity: Gravity) -> anyhow::Error {
+    let AnalysisError::Modal(modal) = &e else {
         return anyhow!(e);
     };
     match (modal, gravity) {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use bushkit_assembly::{Model, ModelShape};
-use bushkit_calibrate::Analysis;
+use bushkit_modal::Analysis;
 use bushkit_plot::{Link, Node, Skeleton, View, write_views_svg};
 
 /// Largest displacement of a drawn mode shape, as a fraction of the model's height.
@@ -119,7 +119,23 @@ fn model_height(an: &Analysis, axis: usize) -> f64 {
 /// Writes `DIR/mode_NN.svg` for the first `count` modes; returns the files written.
 pub fn write_mode_plots(dir: &Path, model: &Model, an: &Analysis, count: usize) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let [up, forward, lateral] = an.modes.axes;
+    // Views in the model's declared axes, drawn along the coordinate axis nearest each.
+    let axes = bushkit_modal::classify_options(model)?.axes;
+    let nearest = |v: bushkit_core::rapier::math::Vector| {
+        let a = v.abs();
+        if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        }
+    };
+    let (up, forward, lateral) = (
+        nearest(axes.up()),
+        nearest(axes.forward()),
+        nearest(axes.lateral()),
+    );
     let height = model_height(an, up);
     let (undeformed, owner) = skeleton(model, an, height);
     let name = |a: usize| ["x", "y", "z"][a];
@@ -129,7 +145,14 @@ pub fn write_mode_plots(dir: &Path, model: &Model, an: &Analysis, count: usize) 
     ];
     let width = an.modes.modes.len().min(count).to_string().len().max(2);
     let mut files = Vec::new();
-    for (c, m) in an.modes.modes.iter().take(count).enumerate() {
+    for (c, (m, d)) in an
+        .modes
+        .modes
+        .iter()
+        .zip(&an.descriptions)
+        .take(count)
+        .enumerate()
+    {
         let phi = an.modes.shapes.column(c);
         let translation = |bi: usize| -> [f64; 3] {
             let b = &an.lin.bodies[bi];
@@ -166,8 +189,8 @@ pub fn write_mode_plots(dir: &Path, model: &Model, an: &Analysis, count: usize) 
             m.index,
             m.freq_hz,
             m.damping_ratio,
-            m.kind.label(),
-            m.region
+            d.motion.label(),
+            d.region_label()
         );
         write_views_svg(&path, &title, &undeformed, Some(&deformed), &views, SIZE)?;
         files.push(path);

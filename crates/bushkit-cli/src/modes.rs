@@ -1,7 +1,7 @@
 //! `bushkit modes FILE`: the modal table, JSON and mode-shape plots.
 
 use anyhow::{Context, Result};
-use bushkit_modal::{Axis, Mode, ModeKind};
+use bushkit_modal::{Axis, Mode, ModeDescription, Motion};
 use serde::Serialize;
 
 use crate::analysis::linear_analysis;
@@ -23,7 +23,10 @@ struct ModeJson<'a> {
     damping_ratio: f64,
     eff_mass: EffMass,
     relevant: Vec<&'static str>,
-    kind: ModeKind,
+    /// What the mode does, relative to the model's declared axes.
+    kind: Motion,
+    /// The tag of the bodies or elements holding most of its strain energy (`base`, a tag,
+    /// or `untagged`).
     region: &'a str,
 }
 
@@ -65,7 +68,11 @@ pub fn run(args: &ModesArgs) -> Result<()> {
 
     if args.json {
         let json = ModesJson {
-            modes: shown.iter().map(mode_json).collect(),
+            modes: shown
+                .iter()
+                .zip(&an.descriptions)
+                .map(|(m, d)| mode_json(m, d))
+                .collect(),
         };
         println!(
             "{}",
@@ -88,7 +95,7 @@ pub fn run(args: &ModesArgs) -> Result<()> {
         );
         println!("showing {count} of {} modes", all.len());
         println!();
-        print!("{}", table(shown));
+        print!("{}", table(shown, &an.descriptions));
         let r = an.modes.reference_point;
         println!();
         println!(
@@ -106,19 +113,19 @@ pub fn run(args: &ModesArgs) -> Result<()> {
     Ok(())
 }
 
-fn mode_json(m: &Mode) -> ModeJson<'_> {
+fn mode_json<'a>(m: &Mode, d: &'a ModeDescription) -> ModeJson<'a> {
     ModeJson {
         index: m.index,
         freq_hz: m.freq_hz,
         damping_ratio: m.damping_ratio,
         eff_mass: EffMass::from(&m.eff_mass_fraction),
         relevant: m.relevant_labels(),
-        kind: m.kind,
-        region: &m.region,
+        kind: d.motion,
+        region: d.region_label(),
     }
 }
 
-fn table(modes: &[Mode]) -> Table {
+fn table(modes: &[Mode], descriptions: &[ModeDescription]) -> Table {
     let mut cols: Vec<(&str, Align)> = vec![
         ("#", Align::Right),
         ("f [Hz]", Align::Right),
@@ -133,7 +140,7 @@ fn table(modes: &[Mode]) -> Table {
     ]);
     let mut t = Table::new(&cols);
     let mut sum = [0.0; 6];
-    for m in modes {
+    for (m, d) in modes.iter().zip(descriptions) {
         let mut row = vec![
             m.index.to_string(),
             format!("{:.4}", m.freq_hz),
@@ -149,8 +156,8 @@ fn table(modes: &[Mode]) -> Table {
         } else {
             rel.join(" ")
         });
-        row.push(m.kind.label().to_owned());
-        row.push(m.region.clone());
+        row.push(d.motion.label().to_owned());
+        row.push(d.region_label().to_owned());
         t.row(row);
     }
     let mut total = vec!["Σ".to_owned(), String::new(), String::new()];

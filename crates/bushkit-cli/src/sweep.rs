@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use bushkit_assembly::Assembly;
-use bushkit_calibrate::Analysis;
 use bushkit_core::rapier::math::Vector;
+use bushkit_modal::Analysis;
 use bushkit_modal::Axis;
 use bushkit_plot::{CurvePlot, Series};
 use bushkit_sweep::{
