@@ -7,7 +7,7 @@
 //! [`constants`], so two runs give identical bytes; every constant carries its source and the
 //! full discussion is in `docs/spine-model.md`.
 //!
-//! Assembly frame (the paper's): x lateral (to the subject's left), y up, z forward [m]; origin
+//! Assembly frame (the paper's): x lateral (to the subject's left), y up, z forward \[m\]; origin
 //! on the seat surface (K&G heights are measured from the ischial tuberosities) below the L5/S1
 //! disc (z = 0 there). The model lies in the plane x = 0.
 //!
@@ -46,7 +46,9 @@ pub const DERIVED_ELEMENTS: &str = "derived-elements.csv";
 /// The repository root (this crate lives in `studies/spine`).
 #[must_use]
 pub fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("..")
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("..");
+    // Canonical only for nicer messages; the joined path works as well.
+    std::fs::canonicalize(&root).unwrap_or(root)
 }
 
 /// The generated files: (file name, contents), in writing order.

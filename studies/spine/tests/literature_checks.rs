@@ -124,7 +124,10 @@ fn masses_and_centres_of_mass_are_conserved_from_the_literature_table() {
                 "{n}: slice CM {com:?} vs levels.csv {csv_com:?}"
             );
             // Posterior part at the vertebral centre, viscera anterior of it.
-            assert!((world_com(b).z - num(&l, n, "z_m")).abs() < 1e-10, "{n}: posterior CM at the centre");
+            assert!(
+                (world_com(b).z - num(&l, n, "z_m")).abs() < 1e-10,
+                "{n}: posterior CM at the centre"
+            );
             assert!(world_com(v).z > world_com(b).z, "{n}: viscera are anterior");
         } else {
             let expected = if ARM_LEVELS.contains(&n) {

@@ -20,7 +20,7 @@ use clap::Parser;
 
 /// Generate assets/spine/literature.assembly.ron, derived-bodies.csv and derived-elements.csv.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 struct Args {
     /// Directory to write (or, with --check, to compare with) [default: assets/spine].
     #[arg(long, value_name = "DIR")]

@@ -1,55 +1,55 @@
 //! The generator's constants, each with its source (SI units). The per-level data live in
 //! `assets/spine/levels.csv`; the full discussion is in `docs/spine-model.md`.
 
-/// Gravity magnitude [m/s²]; the assembly's gravity is (0, −G, 0).
+/// Gravity magnitude \[m/s²\]; the assembly's gravity is (0, −G, 0).
 pub const G: f64 = 9.81;
 
-/// Mass of one arm [kg] (paper §3: 0.755 kg per arm), split equally over [`ARM_LEVELS`].
+/// Mass of one arm \[kg\] (paper §3: 0.755 kg per arm), split equally over [`ARM_LEVELS`].
 pub const ARM_MASS_EACH: f64 = 0.755;
 /// The levels that carry the arms (paper §3).
 pub const ARM_LEVELS: [&str; 6] = ["T1", "T2", "T3", "T4", "T5", "T6"];
-/// Lateral lever of each arm share [m]: half the biacromial breadth of 400 mm (British men
+/// Lateral lever of each arm share \[m\]: half the biacromial breadth of 400 mm (British men
 /// 19–65, 50th percentile; CityU online anthropometry, ch. 2 item 18, after Pheasant).
 pub const ARM_HALF_WIDTH: f64 = 0.200;
 
-/// Thoracic slab depth [m]: chest depth 250 mm (British men 19–65, 50th percentile; CityU
+/// Thoracic slab depth \[m\]: chest depth 250 mm (British men 19–65, 50th percentile; CityU
 /// online anthropometry, ch. 2 item 20). The slab width (and the lumbar depth) come from the
 /// Christophy L5 inertia read as a slab (spine-data.md 2.2, "slab reading").
 pub const CHEST_DEPTH: f64 = 0.250;
-/// Neck cylinder radius for the cervical inertias [m] (assumption, unsourced; 0.377 m
+/// Neck cylinder radius for the cervical inertias \[m\] (assumption, unsourced; 0.377 m
 /// circumference).
 pub const NECK_RADIUS: f64 = 0.060;
-/// Nominal density of the rotation-locked visceral spheres [kg/m³], only to keep their inertias
+/// Nominal density of the rotation-locked visceral spheres \[kg/m³\], only to keep their inertias
 /// positive.
 pub const VISCERA_DENSITY: f64 = 1000.0;
 
 /// Trunk slices whose anterior share becomes a visceral point mass (paper §3; K&G values not
 /// found, derivation plan of literature-notes.md 7.6).
 pub const VISCERA_LEVELS: [&str; 7] = ["T11", "T12", "L1", "L2", "L3", "L4", "L5"];
-/// Visceral target frequency [Hz]: seated principal resonance 4.5–5.5 Hz (T&F chapter
+/// Visceral target frequency \[Hz\]: seated principal resonance 4.5–5.5 Hz (T&F chapter
 /// abstract); f0 = 5 Hz (Fairley & Griffin 1989 via the handbook, p. 295).
 pub const VISC_FREQ_HZ: f64 = 5.0;
 /// Visceral damping ratio: the Fairley & Griffin SDOF apparent-mass fit (handbook p. 295).
 pub const VISC_ZETA: f64 = 0.475;
 
-/// Buttocks vertical stiffness [N/m]: "buttocks baseline (Raj/Kitazaki lineage)",
+/// Buttocks vertical stiffness \[N/m\]: "buttocks baseline (Raj/Kitazaki lineage)",
 /// hyperknot/spine-sim simulate.py @751a05a7.
 pub const BUTT_K_VERT: f64 = 8.8425e4;
-/// Buttocks vertical damping [N·s/m], same file.
+/// Buttocks vertical damping \[N·s/m\], same file.
 pub const BUTT_C_VERT: f64 = 1700.0;
-/// Torsion mode about y [Hz] (paper §4).
+/// Torsion mode about y \[Hz\] (paper §4).
 pub const BUTT_F_TORSION: f64 = 0.27;
-/// First bending mode in the sagittal plane, about x [Hz] (paper Fig. 3 caption).
+/// First bending mode in the sagittal plane, about x \[Hz\] (paper Fig. 3 caption).
 pub const BUTT_F_ROCK_X: f64 = 0.34;
-/// First bending mode out of the sagittal plane, about z [Hz] (paper Fig. 3 caption).
+/// First bending mode out of the sagittal plane, about z \[Hz\] (paper Fig. 3 caption).
 pub const BUTT_F_ROCK_Z: f64 = 0.39;
 
-/// Translational disc damping [N·s/m] (Raj & Krishnapillai 2019, "all translational damping
+/// Translational disc damping \[N·s/m\] (Raj & Krishnapillai 2019, "all translational damping
 /// values 1200 Ns/m", quoted in the hyperknot/spine-sim README). c44 is back-computed from it
 /// with the paper's eq. 2, so that `EqualRatio` reproduces c22 = 1200 N·s/m at every level.
 pub const C_AXIAL_REF: f64 = 1200.0;
 
-/// Regional ratios k_ii/k44 and shear stiffness [N/m] (literature-notes.md 3, 7.5):
+/// Regional ratios k_ii/k44 and shear stiffness \[N/m\] (literature-notes.md 3, 7.5):
 /// (parameter name, value, source).
 pub fn regional() -> [(&'static str, f64, &'static str); 13] {
     [

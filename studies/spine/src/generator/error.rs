@@ -51,7 +51,7 @@ pub enum GeneratorError {
     NonPositiveInertia {
         /// Trunk level.
         level: String,
-        /// The principal moments after the split [kg·m²].
+        /// The principal moments after the split \[kg·m²\].
         moments: [f64; 3],
     },
     /// A generated expression does not parse (a bug of the generator).

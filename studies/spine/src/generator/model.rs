@@ -53,15 +53,15 @@ pub struct Body {
     pub name: String,
     /// Region label (head, cervical, thoracic, lumbar, pelvis, viscera).
     pub region: String,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
     /// The mass as written to the file when it is a parameter (the visceral point masses).
     pub mass_expr: Option<String>,
-    /// Origin in the assembly frame [m].
+    /// Origin in the assembly frame \[m\].
     pub pos: [f64; 3],
-    /// Centre of mass relative to the origin [m].
+    /// Centre of mass relative to the origin \[m\].
     pub com: [f64; 3],
-    /// Principal moments about the centre of mass, x, y, z [kg·m²].
+    /// Principal moments about the centre of mass, x, y, z \[kg·m²\].
     pub inertia: [f64; 3],
     /// Source of the mass.
     pub src_mass: String,
@@ -78,7 +78,7 @@ pub struct Body {
 }
 
 impl Body {
-    /// World centre of mass [m].
+    /// World centre of mass \[m\].
     #[must_use]
     pub fn com_world(&self) -> [f64; 3] {
         [
@@ -88,7 +88,7 @@ impl Body {
         ]
     }
 
-    /// Diagonal of the 6×6 spatial mass matrix at point `p` [m] in the given axes (columns of
+    /// Diagonal of the 6×6 spatial mass matrix at point `p` \[m\] in the given axes (columns of
     /// the bushing frame; the body axes are the world axes).
     fn spatial_diag_at(&self, p: [f64; 3], axes: &[[f64; 3]; 3]) -> [f64; 6] {
         let c = self.com_world();
@@ -111,12 +111,12 @@ pub enum Damping {
     /// The paper's eq. 2–3: c_jj = c44 √(k_jj m_jj)/√(k44 m44), with per-axis factors
     /// (1, 1, 1, f, f, f).
     EqualRatio {
-        /// c44 [N·m·s/rad].
+        /// c44 \[N·m·s/rad\].
         value: String,
         /// The factor f on the rotational terms (a parameter name).
         rot_factor: String,
     },
-    /// Explicit diagonal [N·s/m, N·m·s/rad].
+    /// Explicit diagonal \[N·s/m, N·m·s/rad\].
     Diagonal([Quantity; 6]),
 }
 
@@ -129,15 +129,15 @@ pub struct Bushing {
     pub a: String,
     /// Upper (carried) body.
     pub c: String,
-    /// Centre in the assembly frame [m].
+    /// Centre in the assembly frame \[m\].
     pub centre: [f64; 3],
-    /// Tilt of the frame about x [rad].
+    /// Tilt of the frame about x \[rad\].
     pub tilt: f64,
-    /// Diagonal stiffness [N/m, N·m/rad].
+    /// Diagonal stiffness \[N/m, N·m/rad\].
     pub stiffness: [Quantity; 6],
     /// Damping.
     pub damping: Damping,
-    /// Preload: force on C in frame A [N], moment about the centre [N·m].
+    /// Preload: force on C in frame A \[N\], moment about the centre \[N·m\].
     pub preload: [f64; 6],
     /// Region label (cervical, thoracic, lumbar, buttocks, viscera).
     pub region: String,
@@ -156,15 +156,15 @@ pub struct Spring {
     pub name: String,
     /// Upper body.
     pub a: String,
-    /// Attachment on `a`, relative to its origin [m].
+    /// Attachment on `a`, relative to its origin \[m\].
     pub point_a: [f64; 3],
     /// Lower body.
     pub b: String,
-    /// Attachment on `b`, relative to its origin [m].
+    /// Attachment on `b`, relative to its origin \[m\].
     pub point_b: [f64; 3],
-    /// Stiffness expression [N/m].
+    /// Stiffness expression \[N/m\].
     pub stiffness: String,
-    /// Damping expression [N·s/m].
+    /// Damping expression \[N·s/m\].
     pub damping: String,
 }
 
@@ -184,27 +184,27 @@ pub enum Element {
 /// Whole-model quantities the generator derives on the way.
 #[derive(Clone, Debug)]
 pub struct Derived {
-    /// Christophy L5 slab width [m].
+    /// Christophy L5 slab width \[m\].
     pub trunk_width: f64,
-    /// Christophy L5 slab depth [m].
+    /// Christophy L5 slab depth \[m\].
     pub lumbar_depth: f64,
-    /// d_v: visceral CM this far anterior of the vertebral centre [m].
+    /// d_v: visceral CM this far anterior of the vertebral centre \[m\].
     pub visc_offset: f64,
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub total_mass: f64,
-    /// Whole-model centre of mass [m].
+    /// Whole-model centre of mass \[m\].
     pub com: [f64; 3],
-    /// Buttocks bushing centre (seat surface under the COM) [m].
+    /// Buttocks bushing centre (seat surface under the COM) \[m\].
     pub buttocks_point: [f64; 3],
-    /// Whole-model rigid inertia about x, y, z through the buttocks point [kg·m²].
+    /// Whole-model rigid inertia about x, y, z through the buttocks point \[kg·m²\].
     pub buttocks_inertia: [f64; 3],
-    /// Height of the COM above the buttocks point [m].
+    /// Height of the COM above the buttocks point \[m\].
     pub com_height: f64,
-    /// Arm mass per arm level [kg].
+    /// Arm mass per arm level \[kg\].
     pub arm_mass_per_level: f64,
     /// Spinal bushings from L5-sacrum up to head-C1.
     pub chain: Vec<String>,
-    /// Their tilts [rad].
+    /// Their tilts \[rad\].
     pub tilts: Vec<f64>,
 }
 
@@ -279,7 +279,7 @@ fn reduced(a: f64, c: f64) -> f64 {
     a * c / (a + c)
 }
 
-/// (2π f)² [rad²/s²].
+/// (2π f)² \[rad²/s²\].
 fn omega2(freq_hz: f64) -> f64 {
     let w = 2.0 * PI * freq_hz;
     w * w
@@ -339,7 +339,7 @@ fn read_levels(levels_csv: &str) -> Result<HashMap<String, HashMap<String, Strin
     Ok(rows)
 }
 
-/// Width and depth [m] of the horizontal slab that reproduces a slice's Christophy inertia.
+/// Width and depth \[m\] of the horizontal slab that reproduces a slice's Christophy inertia.
 fn christophy_slab(r: &Row<'_>) -> Result<(f64, f64), GeneratorError> {
     let m = r.num("mass_kg")?;
     let (ix, iy, iz) = (r.num("Ixx_kgm2")?, r.num("Iyy_kgm2")?, r.num("Izz_kgm2")?);

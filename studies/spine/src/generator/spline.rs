@@ -33,7 +33,7 @@ fn natural_spline_slopes(s: &[f64], v: &[f64]) -> Vec<f64> {
     slopes
 }
 
-/// Tilt φ about x [rad] of the curve tangent at each point `(y, z)` [m], bottom to top.
+/// Tilt φ about x \[rad\] of the curve tangent at each point `(y, z)` \[m\], bottom to top.
 ///
 /// The curve is a natural cubic spline through all points, parameterised by chord length;
 /// φ = atan2(dz/ds, dy/ds), so the bushing y axis (0, cos φ, sin φ) is the unit tangent,
