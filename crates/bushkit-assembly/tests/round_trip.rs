@@ -128,7 +128,7 @@ fn assert_models_close(a: &Model, b: &Model) {
 #[test]
 fn flat_export_reloads_to_the_same_model() {
     let a = Assembly::from_file(data("compose/seated.assembly.ron")).unwrap_or_else(|e| panic!("{e}"));
-    let flat = bushkit_assembly::AssemblyFile::from_model(&a.model()).expect("no joints");
+    let flat = bushkit_assembly::AssemblyFile::from_model(a.model()).expect("no joints");
     assert!(flat.includes.is_empty() && flat.parameters.is_empty());
     let text = flat.to_ron_string().unwrap_or_else(|e| panic!("{e}"));
     let b = Assembly::from_str(&text, "flat.ron").unwrap_or_else(|e| panic!("{e}\n{text}"));
