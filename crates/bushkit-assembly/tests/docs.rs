@@ -42,9 +42,10 @@ fn minimal_example_loads_and_builds() {
     // EqualRatio: the reference axis carries the given value.
     let u = m.bushing("lower-upper").unwrap_or_else(|| panic!());
     assert_eq!(u.damping[3][3], 0.05);
-    // Free length None = the rest distance.
+    // Free length None = the rest distance: point_b (0.05, 0, 0) lies on the axis of upper's
+    // roll, so it is at (0.05, 0.5, 0) in the world, 0.15 m from point_a (0.2, 0.5, 0).
     let s = m.spring("stay").unwrap_or_else(|| panic!());
-    assert!(s.free_length > 0.1 && s.free_length < 0.2, "{}", s.free_length);
+    assert_relative_eq!(s.free_length, 0.15, max_relative = 1e-12);
 
     let mut built = a.build().unwrap_or_else(|e| panic!("{e}"));
     let dt = 1e-4;
