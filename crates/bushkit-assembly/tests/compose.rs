@@ -132,7 +132,10 @@ fn ground_is_remapped_to_the_seat() {
     // Free length None = the rest distance: the same in both copies.
     let right = m.spring("right/tendon").unwrap_or_else(|| panic!());
     assert_relative_eq!(tendon.free_length, right.free_length, epsilon = 1e-15);
-    assert!(tendon.free_length > 0.29 && tendon.free_length < 0.31);
+    // In the chain's frame: point_a (0.05, 0.1, 0); point_b (0.05, 0, 0) on `upper` at
+    // (0, 0.4, 0), pitched by 0.1 rad, so 0.3 m up and 0.05·(cos 0.1 − 1, ·, ∓sin 0.1) across.
+    let rest = (0.3_f64.powi(2) + 2.0 * 0.05_f64.powi(2) * (1.0 - 0.1_f64.cos())).sqrt();
+    assert_relative_eq!(tendon.free_length, rest, max_relative = 1e-12);
 }
 
 #[test]
