@@ -1,26 +1,12 @@
 //! The spine on the suspended seat (`assets/human-on-seat.assembly.ron`): a rigid seat without
-//! backrest gives back the spine's own buttocks-to-head transmissibility, and the soft suspension
-//! moves the dominant floor-to-head vertical peak below 2 Hz.
+//! backrest gives back the spine's own buttocks-to-head transmissibility, the soft suspension
+//! moves the dominant floor-to-head vertical peak below 2 Hz, and the mode that carries the seat
+//! pan's vertical peak is described as vertical.
 
-use anyhow::{Context, Result};
-use bushkit::assembly::Assembly;
-use bushkit::calibrate::{Analysis, PeakSpec, analyze, peak};
-use bushkit::modal::Axis;
-use bushkit::sweep::{LinearResponse, OutputPoint};
-
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-/// The seat's stiffness scales ×1e6 and the backrest contact off: the spine alone on the floor.
-const RIGID_SEAT: [(&str, f64); 4] = [
-    ("seat/susp_k_scale", 1e6),
-    ("seat/cushion_k_scale", 1e6),
-    ("seat/backrest_k_scale", 1e6),
-    ("back_contact_k_scale", 0.0),
-];
-
-fn load(file: &str) -> Result<Assembly> {
-    Assembly::from_file(format!("{ROOT}/assets/{file}")).with_context(|| format!("loading {file}"))
-}
+use anyhow::Result;
+use bushkit_modal::{Analysis, Axis, Motion};
+use bushkit_seat::{FLOOR, HEAD, RIGID_SEAT, SEAT_PAN, SEATED, analyze, highest_peak, load};
+use bushkit_sweep::{LinearResponse, OutputPoint};
 
 /// |TR| from the ground (the floor, or the spine's buttocks support) to `output` on one axis.
 fn tr(an: &Analysis, output: &str, axis: Axis, freqs: &[f64]) -> Result<Vec<f64>> {
@@ -29,20 +15,14 @@ fn tr(an: &Analysis, output: &str, axis: Axis, freqs: &[f64]) -> Result<Vec<f64>
         body: resp.free_body(output)?,
         offset: [0.0; 3],
     };
-    let t = resp.transmissibility(resp.base_body("ground")?, axis, &out, axis, freqs)?;
+    let t = resp.transmissibility(resp.base_body(FLOOR)?, axis, &out, axis, freqs)?;
     Ok(t.iter().map(|c| c.norm()).collect())
 }
 
-/// The highest peak of the floor-to-`output` curve in 0.3–20 Hz (Hz, |TR|).
+/// The highest peak of the floor-to-`output` curve in 0.3–20 Hz on a 0.05 Hz grid (Hz, |TR|).
 fn dominant_peak(an: &Analysis, output: &str, axis: Axis) -> Result<(f64, f64)> {
     let grid: Vec<f64> = (1..=400).map(|i| 0.05 * f64::from(i)).collect();
-    let spec = PeakSpec {
-        input: "ground".into(),
-        output: output.into(),
-        channel: axis,
-        window_hz: (0.3, 20.0),
-    };
-    Ok(peak(&LinearResponse::new(&an.lin), &spec, &grid)?)
+    highest_peak(&LinearResponse::new(&an.lin), output, axis, &grid)
 }
 
 /// Tolerance: with every seat stiffness ×1e6 (damping ×1e3, the design ratios kept) the seat's
@@ -51,13 +31,13 @@ fn dominant_peak(an: &Analysis, output: &str, axis: Axis) -> Result<(f64, f64)> 
 /// few at most, so 1e-3 bounds it. Observed: 5e-5 (y), 2e-5 (z), 4e-6 (x).
 #[test]
 fn rigid_seat_without_backrest_is_the_spine_alone() -> Result<()> {
-    let mut seated = load("human-on-seat.assembly.ron")?;
+    let mut seated = load(SEATED)?;
     seated.set_parameters(&RIGID_SEAT)?;
-    let seated = analyze(&seated, false)?;
-    let spine = analyze(&load("spine.assembly.ron")?, false)?;
+    let seated = analyze(&seated)?;
+    let spine = analyze(&load("spine.assembly.ron")?)?;
     let freqs: Vec<f64> = (5..=200).map(|i| 0.1 * f64::from(i)).collect();
     for axis in [Axis::Y, Axis::X, Axis::Z] {
-        let on_seat = tr(&seated, "human/head", axis, &freqs)?;
+        let on_seat = tr(&seated, HEAD, axis, &freqs)?;
         let alone = tr(&spine, "head", axis, &freqs)?;
         assert_eq!((on_seat.len(), alone.len()), (freqs.len(), freqs.len()));
         // A NaN ratio would never win the fold below: every |TR| must be a positive number.
@@ -84,19 +64,19 @@ fn rigid_seat_without_backrest_is_the_spine_alone() -> Result<()> {
 
 #[test]
 fn soft_suspension_moves_the_dominant_vertical_peak_below_2_hz() -> Result<()> {
-    let asm = load("human-on-seat.assembly.ron")?;
-    let seated = analyze(&asm, false)?;
+    let asm = load(SEATED)?;
+    let seated = analyze(&asm)?;
     let mut rigid = asm.clone();
     rigid.set_parameters(&RIGID_SEAT)?;
-    let rigid = analyze(&rigid, false)?;
+    let rigid = analyze(&rigid)?;
     let mut upright = asm.clone();
     upright.set_parameter("back_contact_k_scale", 0.0)?;
-    let upright = analyze(&upright, false)?;
+    let upright = analyze(&upright)?;
 
-    let (f_rigid, _) = dominant_peak(&rigid, "human/head", Axis::Y)?;
-    let (f_seat, tr_seat) = dominant_peak(&seated, "human/head", Axis::Y)?;
-    let (f_upright, _) = dominant_peak(&upright, "human/head", Axis::Y)?;
-    let (f_pan, tr_pan) = dominant_peak(&seated, "seat/seat_pan", Axis::Y)?;
+    let (f_rigid, _) = dominant_peak(&rigid, HEAD, Axis::Y)?;
+    let (f_seat, tr_seat) = dominant_peak(&seated, HEAD, Axis::Y)?;
+    let (f_upright, _) = dominant_peak(&upright, HEAD, Axis::Y)?;
+    let (f_pan, tr_pan) = dominant_peak(&seated, SEAT_PAN, Axis::Y)?;
     assert!(
         f_rigid > 2.0,
         "rigid seat: dominant floor→head vertical peak at {f_rigid:.2} Hz"
@@ -114,6 +94,46 @@ fn soft_suspension_moves_the_dominant_vertical_peak_below_2_hz() -> Result<()> {
     assert!(
         (1.2..1.6).contains(&f_pan),
         "floor→seat pan vertical peak at {f_pan:.2} Hz (|TR| {tr_pan:.2})"
+    );
+    Ok(())
+}
+
+/// The suspension (bounce) mode: the elastic mode with the largest vertical (model y) effective
+/// mass carries most of the free mass up and down on the suspension, the seat's base element, so
+/// the generic description (up opposite to the file's gravity, −y) must call it vertical; and it
+/// is the mode the seat pan's vertical peak rides on. Tolerance: a base-excited oscillator's
+/// |TR| peaks at r = √(√(1 + 8ζ²) − 1) / (2ζ) of its natural frequency, 0.95 for the
+/// suspension's ζ ≈ 0.25, so 10 % holds that shift with margin (observed 1.37 vs 1.42 Hz).
+#[test]
+fn the_bounce_mode_is_vertical() -> Result<()> {
+    let seated = analyze(&load(SEATED)?)?;
+    let (i, bounce) = seated
+        .modes
+        .modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| !m.rigid)
+        .max_by(|a, b| a.1.eff_mass_fraction[1].total_cmp(&b.1.eff_mass_fraction[1]))
+        .ok_or_else(|| anyhow::anyhow!("no elastic mode"))?;
+    assert!(
+        bounce.eff_mass_fraction[1] > 0.5,
+        "largest vertical effective mass {:.2}",
+        bounce.eff_mass_fraction[1]
+    );
+    let d = &seated.descriptions[i];
+    assert_eq!(d.index, bounce.index);
+    assert_eq!(
+        d.motion,
+        Motion::Vertical,
+        "mode {} at {:.3} Hz: {d:?}",
+        bounce.index,
+        bounce.freq_hz
+    );
+    let (f_pan, _) = dominant_peak(&seated, SEAT_PAN, Axis::Y)?;
+    assert!(
+        (f_pan / bounce.freq_hz - 1.0).abs() < 0.1,
+        "seat pan peak {f_pan:.3} Hz, bounce mode {:.3} Hz",
+        bounce.freq_hz
     );
     Ok(())
 }

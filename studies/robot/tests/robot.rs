@@ -1,21 +1,14 @@
-//! `examples/robot.rs` runs headless in its short mode, and the resonances rapier simulates
+//! The robot study runs headless in its short mode, and the resonances rapier simulates
 //! (revolute joints on servos, colliders, the plate on the floor by contact) match the linear
 //! model with the joints locked within 2 %.
 
-#[path = "../examples/robot.rs"]
-#[expect(
-    dead_code,
-    reason = "the example's `main` and its file output are not used by the test"
-)]
-mod robot;
-
-use robot::{RobotOptions, render, run};
+use bushkit_robot::{RobotOptions, TAPS, render, run};
 
 #[test]
 fn simulated_resonances_match_the_linear_model() -> anyhow::Result<()> {
     let report = run(&RobotOptions::new(true))?;
     println!("{}", render(&report));
-    assert_eq!(report.taps.len(), robot::TAPS.len());
+    assert_eq!(report.taps.len(), TAPS.len());
     for t in &report.taps {
         assert!(
             t.rel_error.abs() < 0.02,
