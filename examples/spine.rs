@@ -13,14 +13,14 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use bushkit::spine::{SpineOptions, render, run};
+use bushkit_spine::{SpineOptions, render, run, workspace_root};
 
 fn main() -> Result<()> {
     let start = Instant::now();
     let quick = std::env::args().any(|a| a == "--quick")
         || std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
     let mut opts = SpineOptions::new(quick);
-    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("out/spine");
+    let out = workspace_root().join("out/spine");
     opts.out_dir = Some(out.clone());
     let report = run(&opts)?;
     print!("{}", render(&report, if quick { 12 } else { 30 }));

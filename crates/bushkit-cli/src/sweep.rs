@@ -10,9 +10,7 @@ use bushkit_core::rapier::math::Vector;
 use bushkit_modal::Analysis;
 use bushkit_modal::Axis;
 use bushkit_plot::{CurvePlot, Series};
-use bushkit_sweep::{
-    LinearResponse, OutputPoint, PaperPreset, TimeSweepSpec, parse_freqs, peaks, time_sweep,
-};
+use bushkit_sweep::{LinearResponse, OutputPoint, TimeSweepSpec, parse_freqs, peaks, time_sweep};
 use serde::Serialize;
 
 use crate::analysis::linear_analysis;
@@ -69,7 +67,9 @@ struct Plan {
 }
 
 fn plan(args: &SweepArgs) -> Result<Plan> {
-    let preset = args.preset.map(|Preset::Paper| PaperPreset::default());
+    let preset = args
+        .preset
+        .map(|Preset::Paper| bushkit_spine::PaperPreset::default());
     let freqs_hz = match (&args.freqs, &preset) {
         (Some(s), _) => parse_freqs(s).context("--freqs")?,
         (None, Some(p)) => p.freqs_hz.clone(),

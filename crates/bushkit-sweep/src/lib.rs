@@ -8,15 +8,15 @@
 //! * [`time_sweep`]: the paper's method (Valentini & Pennestrì 2016, eq. 4): a sinusoidal base
 //!   acceleration of fixed amplitude drives the nonlinear model in rapier until steady state,
 //!   giving the max-amplitude ratio and the first harmonic (amplitude and phase).
-//! * [`presets`]: the paper's preset (40 points, 0.5–20 Hz, 1.15 m/s², ground → head, x/y/z).
+//! * [`freqs`]: frequency lists and peak picking (the paper's preset is the spine study's).
 
 pub mod banded;
 pub mod error;
+pub mod freqs;
 pub mod frf;
-pub mod presets;
 pub mod time;
 
 pub use error::SweepError;
+pub use freqs::{parse_freqs, peaks};
 pub use frf::{LinearResponse, OutputPoint};
-pub use presets::{PaperPreset, parse_freqs, peaks};
 pub use time::{BaseMotion, TimePoint, TimeSweepSpec, progress_bar, time_sweep};

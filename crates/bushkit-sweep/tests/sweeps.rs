@@ -169,7 +169,8 @@ fn multibody_time_domain_matches_linear_within_one_percent_on_the_paper_preset()
     let eq = equilibrium(&w, &EquilibriumOptions::default()).expect("eq");
     let lin = linearize(&w, &eq).expect("lin");
     let resp = LinearResponse::new(&lin);
-    let preset = PaperPreset::default();
+    // The paper's 40 frequencies, 0.5 … 20 Hz (the spine study's preset).
+    let preset_freqs_hz: Vec<f64> = (1..=40).map(|i| 0.5 * f64::from(i)).collect();
     let input = resp.base_body("ground").expect("ground");
     let out = OutputPoint {
         body: resp.free_body("T6").expect("T6"),
@@ -178,13 +179,13 @@ fn multibody_time_domain_matches_linear_within_one_percent_on_the_paper_preset()
     let mut worst: f64 = 0.0;
     for ch in [Axis::Y, Axis::Z] {
         let tr = resp
-            .transmissibility(input, ch, &out, ch, &preset.freqs_hz)
+            .transmissibility(input, ch, &out, ch, &preset_freqs_hz)
             .expect("frf");
-        let spec = TimeSweepSpec::new("ground", ch, "T6", ch, 0.01, preset.freqs_hz.clone());
+        let spec = TimeSweepSpec::new("ground", ch, "T6", ch, 0.01, preset_freqs_hz.clone());
         let pts = time_sweep(&chain, &lin, &eq, &spec).expect("sweep");
-        assert!(!preset.freqs_hz.is_empty());
-        assert_eq!(tr.len(), preset.freqs_hz.len());
-        assert_eq!(pts.len(), preset.freqs_hz.len());
+        assert!(!preset_freqs_hz.is_empty());
+        assert_eq!(tr.len(), preset_freqs_hz.len());
+        assert_eq!(pts.len(), preset_freqs_hz.len());
         for (p, t) in pts.iter().zip(&tr) {
             let e = (p.tr_harmonic / t.norm() - 1.0).abs();
             worst = worst.max(e);

@@ -3,16 +3,16 @@
 //! peak between 4.5 and 5.5 Hz, the vertical peak above fore-aft above lateral, and the
 //! time-domain sweep finding the same vertical resonance.
 
-use bushkit::modal::Axis;
-use bushkit::spine::{SpineOptions, run};
+use bushkit_modal::Axis;
+use bushkit_spine::{SpineOptions, run};
 
-fn report() -> bushkit::spine::SpineReport {
+fn report() -> bushkit_spine::SpineReport {
     let mut opts = SpineOptions::new(true);
     opts.progress = false;
     run(&opts).expect("spine run")
 }
 
-fn target(r: &bushkit::spine::SpineReport, hz: f64) -> &bushkit::calibrate::TargetResult {
+fn target(r: &bushkit_spine::SpineReport, hz: f64) -> &bushkit_calibrate::TargetResult {
     r.targets
         .iter()
         .find(|t| (t.target - hz).abs() < 1e-9)

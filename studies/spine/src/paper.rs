@@ -1,6 +1,6 @@
 //! The reproduction of Valentini & Pennestrì (2016): modes and buttocks-to-head transmissibility
 //! of the calibrated spine, side by side with the paper's numbers. `examples/spine.rs` prints and
-//! plots what [`run`] computes; `tests/spine.rs` asserts it.
+//! plots what [`run`] computes; `studies/spine/tests/paper.rs` asserts it.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -9,7 +9,10 @@ use anyhow::{Context, Result};
 use bushkit_assembly::Assembly;
 use bushkit_calibrate::{CalibrationSpec, TargetResult, analyze, evaluate_targets, peak};
 use bushkit_modal::{Axis, EquilibriumOptions, Mode, equilibrium, linearize, modes};
-use bushkit_sweep::{LinearResponse, OutputPoint, PaperPreset, TimePoint, TimeSweepSpec, peaks, time_sweep};
+use bushkit_sweep::{LinearResponse, OutputPoint, TimePoint, TimeSweepSpec, peaks, time_sweep};
+
+use crate::preset::PaperPreset;
+use crate::vocabulary::{paper_kind, paper_region};
 
 /// What to run.
 #[derive(Clone, Debug)]
@@ -29,7 +32,7 @@ pub struct SpineOptions {
 impl SpineOptions {
     /// Defaults relative to the workspace root.
     pub fn new(quick: bool) -> Self {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let root = crate::workspace_root();
         Self {
             asset: root.join("assets/spine.assembly.ron"),
             targets: root.join("assets/spine/calibration.ron"),
@@ -68,6 +71,8 @@ pub struct SpineReport {
     pub total_mass: f64,
     /// Modes (linearized without gravity at the given posture).
     pub modes: Vec<Mode>,
+    /// Per mode, in the paper's words: what it does and where ([`crate::vocabulary`]).
+    pub words: Vec<ModeWords>,
     /// The paper's modal and peak targets against this model.
     pub targets: Vec<TargetResult>,
     /// What happens with gravity (a stable equilibrium, or why not).
@@ -78,7 +83,24 @@ pub struct SpineReport {
     pub timings: (f64, f64, f64),
 }
 
+/// A mode in the paper's words.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ModeWords {
+    /// Torsion, sagittal bending, lateral bending, axial.
+    pub kind: &'static str,
+    /// A spinal region, a junction of two, `whole body on base`, or `viscera`/`head`.
+    pub region: String,
+    /// bushkit's generic description it comes from.
+    pub motion: bushkit_modal::Motion,
+}
+
 impl SpineReport {
+    /// The paper's words for mode `index` (1-based).
+    #[must_use]
+    pub fn words_of(&self, index: usize) -> Option<&ModeWords> {
+        index.checked_sub(1).and_then(|i| self.words.get(i))
+    }
+
     /// A channel by axis.
     pub fn channel(&self, axis: Axis) -> Option<&Channel> {
         self.channels.iter().find(|c| c.axis == axis)
@@ -182,6 +204,15 @@ pub fn run(opts: &SpineOptions) -> Result<SpineReport> {
         counts,
         total_mass,
         modes: an.modes.modes.clone(),
+        words: an
+            .descriptions
+            .iter()
+            .map(|d| ModeWords {
+                kind: paper_kind(d.motion),
+                region: paper_region(d),
+                motion: d.motion,
+            })
+            .collect(),
         targets,
         gravity_study,
         channels,
@@ -224,7 +255,7 @@ fn write_outputs(
     let mut csv = String::from(
         "index,freq_hz,damping_ratio,eff_x,eff_y,eff_z,eff_rx,eff_ry,eff_rz,relevant,kind,region\n",
     );
-    for m in &report.modes {
+    for (m, w) in report.modes.iter().zip(&report.words) {
         let e = m.eff_mass_fraction;
         csv += &format!(
             "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}\n",
@@ -238,8 +269,8 @@ fn write_outputs(
             e[4],
             e[5],
             m.relevant_labels().join(" "),
-            m.kind.label(),
-            m.region
+            w.kind,
+            w.region
         );
     }
     std::fs::write(dir.join("modes.csv"), csv)?;
@@ -299,7 +330,12 @@ fn write_outputs(
         let phi = modes.shapes.column(i).into_owned();
         let s = crate::figures::mode_scale(lin, &phi, 0.1);
         (
-            format!("mode {} — {:.2} Hz, {}", m.index, m.freq_hz, m.kind.label()),
+            format!(
+                "mode {} — {:.2} Hz, {}",
+                m.index,
+                m.freq_hz,
+                report.words_of(m.index).map_or("", |w| w.kind)
+            ),
             crate::figures::deformed(lin, Some(&phi), s),
         )
     };
@@ -350,7 +386,7 @@ pub fn render(r: &SpineReport, mode_rows: usize) -> String {
     );
     s += "Modes (effective mass % of the total per base direction; relevant = paper's rule)\n";
     s += "  #   freq[Hz]   zeta    x%    y%    z%   rx%   ry%   rz%  relevant       kind / region\n";
-    for m in r.modes.iter().take(mode_rows) {
+    for (m, w) in r.modes.iter().zip(&r.words).take(mode_rows) {
         let e = m.eff_mass_fraction;
         s += &format!(
             "{:3} {:9.3} {:7.3} {:5.1} {:5.1} {:5.1} {:5.1} {:5.1} {:5.1}  {:13}  {} / {}\n",
@@ -364,8 +400,8 @@ pub fn render(r: &SpineReport, mode_rows: usize) -> String {
             100.0 * e[4],
             100.0 * e[5],
             m.relevant_labels().join(","),
-            m.kind.label(),
-            m.region
+            w.kind,
+            w.region
         );
     }
     s += "\nPaper (Valentini & Pennestrì 2016) vs bushkit\n";
@@ -375,10 +411,9 @@ pub fn render(r: &SpineReport, mode_rows: usize) -> String {
             .iter()
             .find(|(_, f, _)| (*f - t.target).abs() < 1e-9)
             .and_then(|(_, _, kg)| *kg);
-        let mode = t
-            .mode
-            .as_ref()
-            .map_or(String::new(), |(i, k)| format!("#{i} ({k})"));
+        let mode = t.mode.as_ref().map_or(String::new(), |(i, _)| {
+            format!("#{i} ({})", r.words_of(*i).map_or("?", |w| w.kind))
+        });
         let flag = match t.character_ok {
             Some(false) => " [character differs]",
             _ => "",

@@ -3,11 +3,11 @@
 //! left–right mirror symmetry; the damping rule (eq. 2–3) recomputed by hand for two levels; and
 //! region masses against the sources (docs/spine-model.md, "Masses").
 
-use bushkit::assembly::{Assembly, Model, ModelBody};
+use bushkit_assembly::{Assembly, Model, ModelBody};
 use nalgebra::{Matrix3, Vector3};
 
 fn spine() -> Model {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/spine.assembly.ron");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/spine.assembly.ron");
     Assembly::from_file(path)
         .unwrap_or_else(|e| panic!("{e}"))
         .into_model()
@@ -21,7 +21,7 @@ const VISCERA: [&str; 7] = ["T11", "T12", "L1", "L2", "L3", "L4", "L5"];
 
 fn rot(b: &ModelBody) -> Matrix3<f64> {
     let q = b.assembly_from_body.to_pose().rotation;
-    let m = bushkit::core::rapier::glamx::DMat3::from_quat(q);
+    let m = bushkit_core::rapier::glamx::DMat3::from_quat(q);
     Matrix3::from_fn(|i, j| m.col(j)[i])
 }
 
@@ -83,7 +83,7 @@ fn bodies_elements_and_connectivity() {
 #[test]
 fn bushing_frames_follow_the_papers_rules() {
     let m = spine();
-    let frame = |b: &bushkit::assembly::ModelBushing, which: usize| {
+    let frame = |b: &bushkit_assembly::ModelBushing, which: usize| {
         let (body, pose) = if which == 0 {
             (&b.body_a, &b.body_a_from_frame_a)
         } else {
@@ -93,7 +93,7 @@ fn bushing_frames_follow_the_papers_rules() {
             Some(bd) => bd.assembly_from_body.to_pose() * pose.to_pose(),
             None => pose.to_pose(), // ground = assembly frame
         };
-        let r = bushkit::core::rapier::glamx::DMat3::from_quat(x.rotation);
+        let r = bushkit_core::rapier::glamx::DMat3::from_quat(x.rotation);
         (x.translation, [r.x_axis, r.y_axis, r.z_axis])
     };
     // Centres of the spinal bushings from the sacrum up, for the tangent check.
@@ -119,7 +119,7 @@ fn bushing_frames_follow_the_papers_rules() {
         }
         assert!(pa.x.abs() < 1e-12, "{}: centre off the sagittal plane", b.name);
         assert!(
-            (ra[0] - bushkit::core::rapier::math::Vector::X).length() < 1e-9,
+            (ra[0] - bushkit_core::rapier::math::Vector::X).length() < 1e-9,
             "{}: x not normal to the sagittal plane",
             b.name
         );
@@ -209,7 +209,7 @@ fn the_model_is_mirror_symmetric() {
     for s in &m.springs {
         let a = m
             .body(&s.body_a)
-            .map(|b| b.assembly_from_body.to_pose() * bushkit::core::rapier::math::Vector::from(s.point_a));
+            .map(|b| b.assembly_from_body.to_pose() * bushkit_core::rapier::math::Vector::from(s.point_a));
         if let Some(p) = a {
             assert!(p.x.abs() < 1e-12, "{}: spring end off the plane", s.name);
         }
@@ -246,7 +246,7 @@ fn damping_rule_recomputed_by_hand_for_two_levels() {
             .body(&b.body_a)
             .map(|bd| bd.assembly_from_body.to_pose() * b.body_a_from_frame_a.to_pose())
             .expect("frame");
-        let r = bushkit::core::rapier::glamx::DMat3::from_quat(pose.rotation);
+        let r = bushkit_core::rapier::glamx::DMat3::from_quat(pose.rotation);
         let axes = [r.x_axis, r.y_axis, r.z_axis].map(|a| Vector3::new(a.x, a.y, a.z));
         let centre = Vector3::new(pose.translation.x, pose.translation.y, pose.translation.z);
         let diag = |body: &str| -> [f64; 6] {
