@@ -1,7 +1,9 @@
 // The walk-through of docs/analysis-api.md, shown there verbatim and run by
 // `cargo test --release -p bushkit-cli --test docs_examples` from the repository root.
 use bushkit_assembly::Assembly;
-use bushkit_modal::{Axis, Equilibrium, EquilibriumOptions, classify_options, describe, equilibrium, linearize, modes};
+use bushkit_modal::{
+    Axis, Equilibrium, EquilibriumOptions, classify_options, describe, equilibrium, linearize, modes,
+};
 use bushkit_sweep::{LinearResponse, OutputPoint, TimeSweepSpec, time_sweep};
 
 /// Load → build → operating point → linearize → modes → linear response → time sweep, on the
