@@ -308,8 +308,25 @@ fn mode_grid_puts_each_mode_in_its_own_captioned_panel() {
     ] {
         assert!(common::has_text(&svg, text), "missing {text:?}");
     }
-    assert_eq!(common::circles(&svg, RED).len(), 3 * 3);
-    assert_eq!(common::circles(&svg, GREY).len(), 3 * 3);
+    let (red, grey) = (common::circles(&svg, RED), common::circles(&svg, GREY));
+    assert_eq!(red.len(), 3 * 3);
+    assert_eq!(grey.len(), 3 * 3);
+    // Panel k shows node i moved by 0.01·k·i m along x (V1..V3 are nodes 1..3), at the scale
+    // of the undeformed column, whose bodies are 0.1 m apart in y.
+    let px_per_m = f64::from(grey[0].1 - grey[1].1) / 0.1;
+    assert!(px_per_m > 0.0, "{grey:?}");
+    for k in 0..3 {
+        for i in 0..3 {
+            let (r, g) = (red[3 * k + i], grey[3 * k + i]);
+            let want = 0.01 * (k + 1) as f64 * (i + 1) as f64 * px_per_m;
+            assert!(
+                (f64::from(r.0 - g.0) - want).abs() <= 1.5 && (r.1 - g.1).abs() <= 1,
+                "mode {}, V{}: deformed {r:?}, undeformed {g:?}, want dx {want:.1} px",
+                k + 1,
+                i + 1
+            );
+        }
+    }
 
     // More panels than fit one row wrap onto a second.
     let many: Vec<(String, Skeleton)> = (0..8)
