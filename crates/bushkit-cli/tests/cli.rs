@@ -321,7 +321,41 @@ fn time_and_both_sweeps_write_csv_and_plot() {
         Some("channel,method,freq_hz,tr,tr_harmonic,phase_deg,converged")
     );
     assert_eq!(text.lines().count(), 1 + 6);
-    assert!(std::fs::read_to_string(&svg).expect("svg").contains("<svg"));
+    let svg = std::fs::read_to_string(&svg).expect("svg");
+    assert!(svg.contains("<svg") && svg.trim_end().ends_with("</svg>"));
+    // The linear curve through the three frequencies (palette colour 0), and the two
+    // time-domain series as three markers each (colours 1 and 2), each also in the legend.
+    let tags = |open: &str| -> Vec<String> {
+        svg.split(open)
+            .skip(1)
+            .filter_map(|rest| rest.split('>').next().map(str::to_owned))
+            .collect()
+    };
+    let attr = |tag: &str, name: &str| -> String {
+        let key = format!(" {name}=\"");
+        let start = tag.find(&key).map(|i| i + key.len()).expect("attribute");
+        tag[start..].split('"').next().expect("value").to_owned()
+    };
+    let curves: Vec<Vec<String>> = tags("<polyline")
+        .iter()
+        .filter(|t| t.contains("stroke=\"#0072B2\""))
+        .map(|t| attr(t, "points").split_whitespace().map(str::to_owned).collect())
+        .collect();
+    let curve = curves
+        .iter()
+        .find(|c| c.len() == 3)
+        .unwrap_or_else(|| panic!("no 3-point linear curve in {curves:?}"));
+    let curve_x: Vec<&str> = curve.iter().filter_map(|p| p.split(',').next()).collect();
+    for colour in ["#D55E00", "#009E73"] {
+        let markers: Vec<String> = tags("<circle")
+            .iter()
+            .filter(|t| t.contains(&format!("fill=\"{colour}\"")))
+            .map(|t| attr(t, "cx"))
+            .collect();
+        assert_eq!(markers.len(), 3 + 1, "{colour}: 3 markers + legend");
+        // The markers sit at the curve's frequencies.
+        assert_eq!(markers[..3], curve_x, "{colour}");
+    }
 }
 
 #[test]
