@@ -7,8 +7,11 @@ use bushkit::assembly::Assembly;
 use bushkit::modal::{Analysis, Motion, analyze};
 
 fn engine() -> Assembly {
-    Assembly::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/engine-mounts.assembly.ron"))
-        .unwrap_or_else(|e| panic!("{e}"))
+    Assembly::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/engine-mounts.assembly.ron"
+    ))
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The mode whose kinetic energy is most in coordinate `dof` (0..6: x, y, z, rx, ry, rz of the
@@ -21,7 +24,9 @@ fn dominant(an: &Analysis, dof: usize) -> usize {
         let m_phi = &an.lin.m * phi;
         phi[dof] * m_phi[dof] / phi.dot(&m_phi)
     };
-    (0..n).max_by(|&a, &b| share(a).total_cmp(&share(b))).expect("modes")
+    (0..n)
+        .max_by(|&a, &b| share(a).total_cmp(&share(b)))
+        .expect("modes")
 }
 
 #[test]
@@ -32,12 +37,32 @@ fn bounce_is_vertical_and_pitch_is_pitch_with_gravity_on_and_off() {
         let (bounce, pitch) = (dominant(&an, 2), dominant(&an, 4));
         assert_ne!(bounce, pitch);
         let motion = |i: usize| an.descriptions[i].motion;
-        assert_eq!(motion(bounce), Motion::Vertical, "gravity {gravity}: {:?}", an.descriptions[bounce]);
-        assert_eq!(motion(pitch), Motion::Pitch, "gravity {gravity}: {:?}", an.descriptions[pitch]);
+        assert_eq!(
+            motion(bounce),
+            Motion::Vertical,
+            "gravity {gravity}: {:?}",
+            an.descriptions[bounce]
+        );
+        assert_eq!(
+            motion(pitch),
+            Motion::Pitch,
+            "gravity {gravity}: {:?}",
+            an.descriptions[pitch]
+        );
         // The other four rigid-body motions, found the same way.
-        for (dof, want) in [(0, Motion::ForeAft), (1, Motion::Lateral), (3, Motion::Roll), (5, Motion::Yaw)] {
+        for (dof, want) in [
+            (0, Motion::ForeAft),
+            (1, Motion::Lateral),
+            (3, Motion::Roll),
+            (5, Motion::Yaw),
+        ] {
             let i = dominant(&an, dof);
-            assert_eq!(motion(i), want, "gravity {gravity}, dof {dof}: {:?}", an.descriptions[i]);
+            assert_eq!(
+                motion(i),
+                want,
+                "gravity {gravity}, dof {dof}: {:?}",
+                an.descriptions[i]
+            );
         }
         // Bounce on mounts of 3 × 2e5 N/m under 150 kg: f = √(3k/m)/2π = 10.066 Hz (the mounts'
         // rotational stiffness and the 0.1 m offset do not couple into z: Σx = Σy = 0 over the

@@ -67,7 +67,7 @@ Example:
     gravity      (0, -9.81, 0) m/s²
     inputs       buttocks → ground
     outputs      head → head (centre of mass)
-    parameters   137
+    parameters   141
     warnings     0
 
   $ bushkit check broken.assembly.ron

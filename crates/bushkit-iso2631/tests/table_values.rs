@@ -5,7 +5,8 @@
 //! Provenance of the numbers: the tables list the factor ×1000 to three significant figures.
 //! The values below were taken from public re-typings of those tables (one covering all six
 //! weightings from 0.02/0.1 Hz to 80 Hz, a second covering Wc and Wd to 400 Hz) and agree with
-//! each other where they overlap; Wk and Wd also agree with docs/peers.md §4.2. Two entries of
+//! each other where they overlap; Wk and Wd also agree with the spot values of the project's
+//! reference notes on peer tools (§4.2 of `peers.md`, kept outside this repository). Two entries of
 //! the re-typings disagree with the Annex A formulae and are left out, with their reason:
 //!
 //! * Wd at 10 Hz is printed as 212 in all three copies seen; the formula gives 201.7, and the
@@ -133,7 +134,7 @@ fn wj_matches_table_4() {
     assert!(worst_relative_error(Weighting::Wj, WJ, 0.01) < 0.01);
 }
 
-/// The spot values named in the task brief and in docs/peers.md §4.2.
+/// The spot values named in the task brief (from ISO 2631-1:1997 Table 3, as quoted there).
 #[test]
 fn headline_values() {
     let cases = [

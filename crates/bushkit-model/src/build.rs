@@ -66,7 +66,7 @@ fn core_error(source: &str, what: &'static str, name: &str, error: CoreError) ->
         location: source.to_owned(),
         what,
         name: name.to_owned(),
-        error,
+        error: Box::new(error),
     }
 }
 

@@ -19,7 +19,7 @@ pub enum ModelError {
         /// Its name.
         name: String,
         /// The core's error.
-        error: CoreError,
+        error: Box<CoreError>,
     },
     /// An element or joint names a body that is not in the model.
     #[error("{location}: {what} `{name}`: unknown body `{body}`{hint}")]

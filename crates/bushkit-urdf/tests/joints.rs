@@ -49,7 +49,12 @@ fn massless_links_are_frames_and_fixed_bodies_are_fixed() {
         "{p:?}"
     );
     assert_eq!(s.body_b, "ground");
-    let kinds: Vec<_> = imp.model.joints.iter().map(|j| (j.name.as_str(), j.kind)).collect();
+    let kinds: Vec<_> = imp
+        .model
+        .joints
+        .iter()
+        .map(|j| (j.name.as_str(), j.kind))
+        .collect();
     assert_eq!(
         kinds,
         [

@@ -108,7 +108,7 @@ impl SpineReport {
 }
 
 /// Paper values for the side-by-side tables.
-pub mod paper {
+pub mod published {
     /// (label, paper Hz, Kitazaki & Griffin 1997 Hz where the paper quotes them).
     pub const MODES: [(&str, f64, Option<f64>); 6] = [
         ("first torsion (about y)", 0.27, Some(0.28)),
@@ -304,7 +304,7 @@ fn write_outputs(
             ch.time.iter().map(|p| (p.freq_hz, p.tr)).collect(),
         ));
         if ch.axis == Axis::Y {
-            for f in paper::VERTICAL_PEAKS {
+            for f in published::VERTICAL_PEAKS {
                 plot = plot.with_vertical_line(f, format!("paper {f} Hz"));
             }
         }
@@ -407,7 +407,7 @@ pub fn render(r: &SpineReport, mode_rows: usize) -> String {
     s += "\nPaper (Valentini & Pennestrì 2016) vs bushkit\n";
     s += "  quantity                                paper    K&G 1997   bushkit   error   mode (kind)\n";
     for t in &r.targets {
-        let kg = paper::MODES
+        let kg = published::MODES
             .iter()
             .find(|(_, f, _)| (*f - t.target).abs() < 1e-9)
             .and_then(|(_, _, kg)| *kg);
@@ -445,8 +445,8 @@ pub fn render(r: &SpineReport, mode_rows: usize) -> String {
     }
     s += &format!(
         "  paper, vertical: peaks at {:?} Hz (highest 5.0); K&G 1997: {:?} Hz; fore-aft and lateral lower than vertical, lateral ~0.5 Hz below fore-aft\n",
-        paper::VERTICAL_PEAKS,
-        paper::KG_VERTICAL_PEAKS
+        published::VERTICAL_PEAKS,
+        published::KG_VERTICAL_PEAKS
     );
     s += "\n  freq[Hz] |  lateral x: time  linear |  vertical y: time  linear |  fore-aft z: time  linear\n";
     let n = r.channels.first().map_or(0, |c| c.time.len());
