@@ -190,7 +190,7 @@ pub struct RobotReport {
     pub taps: Vec<TapResult>,
     /// Floor contact force on the plate at the tap / total weight.
     pub contact_ratio: f64,
-    /// Largest servo deflection from the commanded pose during the records [rad].
+    /// Largest servo deflection from the commanded pose during the records \[rad\].
     pub max_joint_error_rad: f64,
 }
 

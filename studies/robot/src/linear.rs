@@ -21,7 +21,7 @@ pub struct Servo {
 }
 
 /// The servos of `isolated_arm.urdf`: the stiffness of a small arm's harmonic-drive joint with
-/// its position loop closed [assumption], about 0.1 of critical damping on the arm's inertia.
+/// its position loop closed \[assumption\], about 0.1 of critical damping on the arm's inertia.
 pub fn servo(joint: &str) -> Servo {
     match joint {
         "shoulder" => Servo {

@@ -8,7 +8,7 @@
 //!   backrest ([`RIGID_SEAT`]), which is the spine's own buttocks-to-head curve; in full mode a
 //!   few time-domain sine-sweep points (the nonlinear model in rapier) over the linear curves.
 //! * A shaped random floor spectrum typical of an agricultural tractor ([`floor::floor_spectrum`])
-//!   and what the seat pan and the head receive ([`exposure`]): ISO 2631-1 weighted r.m.s., the
+//!   and what the seat pan and the head receive ([`mod@exposure`]): ISO 2631-1 weighted r.m.s., the
 //!   SEAT value per axis (ISO 10326-1) and the daily exposure A(8) for 8 h (2002/44/EC).
 //!
 //! [`run`] computes a [`SeatReport`], [`render()`] prints it, [`RunOptions::out_dir`] receives CSV
