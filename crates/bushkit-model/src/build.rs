@@ -1,7 +1,8 @@
 //! [`Model`] → [`bushkit_core::World`], and the way back (a world's current state as a model).
 
 use bushkit_core::{
-    BushingBuilder, BushingHandle, CoreError, LinearSpringBuilder, LinearSpringHandle, World, WorldOptions,
+    BushingBuilder, BushingHandle, CoreError, ElementHandle, ForceElement, LinearSpringBuilder,
+    LinearSpringHandle, World, WorldOptions,
 };
 use nalgebra::Matrix6;
 use rapier3d_f64::glamx::glam::DVec3;
@@ -25,6 +26,9 @@ pub struct Handles {
     pub springs: Vec<(String, LinearSpringHandle)>,
     /// Joints (rapier impulse joints in `world.physics.impulse_joints`).
     pub joints: Vec<(String, ImpulseJointHandle)>,
+    /// The force elements of joint springs and dampers, by joint name (in `world.custom`, see
+    /// [`JointSpringElement`](crate::JointSpringElement)).
+    pub joint_springs: Vec<(String, ElementHandle<Box<dyn ForceElement>>)>,
 }
 
 impl Handles {
@@ -90,10 +94,13 @@ impl Model {
     /// Bodies are dynamic (fixed if `fixed`), never sleep, carry their mass properties
     /// explicitly and have no collider unless `collider` is set (then with density 0, so the
     /// mass stays exact). The ground is `World::ground()`. Joints become rapier impulse joints
-    /// ([`crate::ModelJoint::to_rapier`]).
+    /// ([`crate::ModelJoint::to_rapier`]); a joint's spring and damper become a
+    /// [`JointSpringElement`](crate::JointSpringElement) in `world.custom`
+    /// ([`crate::ModelJoint::spring_element`]).
     ///
     /// # Errors
-    /// If the core rejects a body or an element, located at its definition.
+    /// If the core rejects a body or an element, located at its definition; a spring or damping
+    /// on a fixed or ball joint, naming the joint.
     pub fn build_with(&self, options: WorldOptions) -> Result<Built, ModelError> {
         let mut world = World::new(WorldOptions {
             gravity: DVec3::from_array(self.gravity),
@@ -187,7 +194,8 @@ impl Model {
         for j in &self.joints {
             let hp = handle(&j.parent, "joint", &j.name, &j.source)?;
             let hc = handle(&j.child, "joint", &j.name, &j.source)?;
-            joints.push((j.name.clone(), hp, hc, j.to_rapier()));
+            let spring = j.spring_element(hp, hc)?;
+            joints.push((j.name.clone(), hp, hc, j.to_rapier(), spring));
         }
         for (name, b) in bushings {
             handles.bushings.push((name, world.bushings.insert(b)));
@@ -195,8 +203,12 @@ impl Model {
         for (name, s) in springs {
             handles.springs.push((name, world.springs.insert(s)));
         }
-        for (name, hp, hc, joint) in joints {
+        for (name, hp, hc, joint, spring) in joints {
             let h = world.physics.impulse_joints.insert(hp, hc, joint, true);
+            if let Some(e) = spring {
+                let e: Box<dyn ForceElement> = Box::new(e);
+                handles.joint_springs.push((name.clone(), world.custom.insert(e)));
+            }
             handles.joints.push((name, h));
         }
         Ok(Built { world, handles })

@@ -1,13 +1,19 @@
 //! Joints of a model: what they leave free, their limits, springs and dampers, and their
 //! rapier impulse joints.
 
+use bushkit_core::{
+    BodyState, Bushing, BushingBuilder, CoreError, ForceElement, PairJacobians, PairWrench, StiffnessBound,
+};
+use nalgebra::Matrix6;
 use rapier3d_f64::dynamics::{
-    FixedJointBuilder, GenericJoint, PrismaticJointBuilder, RevoluteJointBuilder, SphericalJointBuilder,
+    FixedJointBuilder, GenericJoint, PrismaticJointBuilder, RevoluteJointBuilder, RigidBodyHandle,
+    SphericalJointBuilder,
 };
 use rapier3d_f64::glamx::DPose3;
 use rapier3d_f64::glamx::glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::error::ModelError;
 use crate::pose::ModelPose;
 
 /// What a joint leaves free. Axes are unit vectors in the joint frame.
@@ -100,15 +106,11 @@ impl ModelJoint {
     /// most robot simulators (adjacent links usually overlap at the joint).
     ///
     /// rapier's impulse joints carry no spring or damper on the coordinate: `damping` and
-    /// `spring` are model data for the analyses (and the writers), not part of this joint.
+    /// `spring` become a separate force element, [`ModelJoint::spring_element`], which
+    /// [`Model::build`](crate::Model::build) adds to the world.
     #[must_use]
     pub fn to_rapier(&self) -> GenericJoint {
-        let f1 = self.parent_from_joint.to_pose();
-        let f2 = self.child_from_joint.to_pose();
-        let along = |axis: [f64; 3]| {
-            let r = DQuat::from_rotation_arc(DVec3::X, DVec3::from_array(axis));
-            (f1 * DPose3::from_rotation(r), f2 * DPose3::from_rotation(r))
-        };
+        let (f1, f2) = self.axis_frames();
         match self.kind {
             JointKind::Fixed => FixedJointBuilder::new()
                 .local_frame1(f1)
@@ -116,24 +118,22 @@ impl ModelJoint {
                 .contacts_enabled(false)
                 .build()
                 .into(),
-            JointKind::Revolute { axis, limits } => {
+            JointKind::Revolute { limits, .. } => {
                 let mut b = RevoluteJointBuilder::new(DVec3::X).contacts_enabled(false);
                 if let Some(l) = limits {
                     b = b.limits(finite_limits(l));
                 }
                 let mut j = b.build();
-                let (a1, a2) = along(axis);
-                j.data.set_local_frame1(a1).set_local_frame2(a2);
+                j.data.set_local_frame1(f1).set_local_frame2(f2);
                 j.into()
             }
-            JointKind::Prismatic { axis, limits } => {
+            JointKind::Prismatic { limits, .. } => {
                 let mut b = PrismaticJointBuilder::new(DVec3::X).contacts_enabled(false);
                 if let Some(l) = limits {
                     b = b.limits(finite_limits(l));
                 }
                 let mut j = b.build();
-                let (a1, a2) = along(axis);
-                j.data.set_local_frame1(a1).set_local_frame2(a2);
+                j.data.set_local_frame1(f1).set_local_frame2(f2);
                 j.into()
             }
             JointKind::Spherical => SphericalJointBuilder::new()
@@ -143,5 +143,166 @@ impl ModelJoint {
                 .build()
                 .into(),
         }
+    }
+
+    /// The rapier joint's two local frames: J in the parent's and in the child's frame, each
+    /// turned so that its X axis is the joint axis (revolute, prismatic; J itself otherwise).
+    #[must_use]
+    pub fn axis_frames(&self) -> (DPose3, DPose3) {
+        let f1 = self.parent_from_joint.to_pose();
+        let f2 = self.child_from_joint.to_pose();
+        match self.kind {
+            JointKind::Revolute { axis, .. } | JointKind::Prismatic { axis, .. } => {
+                let r = DPose3::from_rotation(DQuat::from_rotation_arc(DVec3::X, DVec3::from_array(axis)));
+                (f1 * r, f2 * r)
+            }
+            JointKind::Fixed | JointKind::Spherical => (f1, f2),
+        }
+    }
+
+    /// The force element of this joint's spring and damper, between `parent` and `child` (the
+    /// world's handles of the two bodies), or `None` when the joint has neither (no spring and
+    /// zero damping). See [`JointSpringElement`] for what it is.
+    ///
+    /// # Errors
+    /// [`ModelError::Core`] naming the joint (an `InvalidParameter` of the core) when a fixed or
+    /// ball joint has a spring or damping (neither has one coordinate to act on), or when the
+    /// stiffness or damping is negative or not finite.
+    pub fn spring_element(
+        &self,
+        parent: RigidBodyHandle,
+        child: RigidBodyHandle,
+    ) -> Result<Option<JointSpringElement>, ModelError> {
+        let invalid = |reason: String| ModelError::Core {
+            location: self.source.clone(),
+            what: "joint",
+            name: self.name.clone(),
+            error: Box::new(CoreError::InvalidParameter {
+                element: self.name.clone(),
+                reason,
+            }),
+        };
+        if self.spring.is_none() && self.damping == 0.0 {
+            return Ok(None);
+        }
+        let (f1, f2) = self.axis_frames();
+        let (k, reference) = self.spring.map_or((0.0, 0.0), |s| (s.stiffness, s.reference));
+        for (what, v) in [
+            ("stiffness", k),
+            ("reference", reference),
+            ("damping", self.damping),
+        ] {
+            if !v.is_finite() {
+                return Err(invalid(format!("joint spring {what} {v} is not finite")));
+            }
+        }
+        // The one component of the bushing the coordinate drives, and frame A at the reference.
+        let (component, frame_a) = match self.kind {
+            JointKind::Revolute { .. } => (3, f1 * DPose3::from_rotation(DQuat::from_rotation_x(reference))),
+            JointKind::Prismatic { .. } => (0, f1 * DPose3::from_translation(DVec3::X * reference)),
+            JointKind::Fixed | JointKind::Spherical => {
+                return Err(invalid(format!(
+                    "a {} joint has no single coordinate for a spring or damper (stiffness {k}, damping {}); \
+                     use a bushing between the two bodies instead",
+                    self.kind.label(),
+                    self.damping
+                )));
+            }
+        };
+        let one = |x: f64| {
+            let mut m = Matrix6::zeros();
+            m[(component, component)] = x;
+            m
+        };
+        let bushing = BushingBuilder::new(Some(parent), Some(child))
+            .name(self.name.clone())
+            .frame_a(frame_a)
+            .frame_c(f2)
+            .stiffness(one(k))
+            .damping(one(self.damping))
+            .build()
+            .map_err(|e| ModelError::Core {
+                location: self.source.clone(),
+                what: "joint",
+                name: self.name.clone(),
+                error: Box::new(e),
+            })?;
+        Ok(Some(JointSpringElement {
+            joint: self.name.clone(),
+            bushing,
+        }))
+    }
+}
+
+/// The kind label ([`ForceElement::kind`]) of a [`JointSpringElement`].
+pub const JOINT_SPRING_KIND: &str = "joint spring";
+
+/// A joint's spring and damper as a force element: `τ = −k·(q − reference) − c·q̇` on the
+/// joint coordinate q (N·m about the axis for a revolute joint, N along it for a prismatic one),
+/// applied equal and opposite to the joint's two bodies.
+///
+/// It is a [`Bushing`] whose frames are the joint's frames ([`ModelJoint::axis_frames`], X along
+/// the axis) with K and C nonzero only in the component of the coordinate (`rx` for revolute,
+/// `x` for prismatic); frame A on the parent is turned about X by the reference angle (moved
+/// along X by the reference length), so the bushing is relaxed at q = reference. The bushing's
+/// wrench and exact Jacobians are then the spring's, in the time domain and in a linearization
+/// alike (one source of physics).
+///
+/// For a revolute joint the bushing's rotation is `R_AC = exp((q − reference)·X)`, whose rotation
+/// vector is exactly `(q − reference)·X` for |q − reference| < π: the torque is exactly linear up
+/// to half a turn from the reference. Past it the rotation vector wraps (to `q − reference − 2π`,
+/// see the bushing's §4), so the spring pulls the short way round: there is no turn counting.
+/// For a prismatic joint the translation is exactly `(q − reference, 0, 0)` at any q.
+///
+/// Its [`kind`](ForceElement::kind) is [`JOINT_SPRING_KIND`], its name the joint's; it lives in
+/// the world's custom set (`World::custom`), so [`Model::from_world`](crate::Model::from_world)
+/// does not read it back as a bushing, while the stability estimate counts it like any element.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpringElement {
+    joint: String,
+    bushing: Bushing,
+}
+
+impl JointSpringElement {
+    /// The joint's name.
+    #[must_use]
+    pub fn joint(&self) -> &str {
+        &self.joint
+    }
+
+    /// The bushing that carries the spring and damper.
+    #[must_use]
+    pub fn bushing(&self) -> &Bushing {
+        &self.bushing
+    }
+}
+
+impl ForceElement for JointSpringElement {
+    fn name(&self) -> &str {
+        self.bushing.name()
+    }
+    fn bodies(&self) -> [Option<RigidBodyHandle>; 2] {
+        self.bushing.bodies()
+    }
+    fn wrench(&self, a: &BodyState, b: &BodyState) -> PairWrench {
+        self.bushing.wrench(a, b)
+    }
+    fn potential_energy(&self, a: &BodyState, b: &BodyState) -> f64 {
+        self.bushing.potential_energy(a, b)
+    }
+    fn dissipated_power(&self, a: &BodyState, b: &BodyState) -> f64 {
+        self.bushing.dissipated_power(a, b)
+    }
+    fn jacobians(&self, a: &BodyState, b: &BodyState) -> PairJacobians {
+        self.bushing.jacobians(a, b)
+    }
+    fn stiffness_bound(&self, a: &BodyState, b: &BodyState) -> (StiffnessBound, [f64; 2]) {
+        self.bushing.stiffness_bound(a, b)
+    }
+    fn attachment_points(&self, a: &BodyState, b: &BodyState) -> [rapier3d_f64::math::Vector; 2] {
+        self.bushing.attachment_points(a, b)
+    }
+    fn kind(&self) -> &'static str {
+        JOINT_SPRING_KIND
     }
 }

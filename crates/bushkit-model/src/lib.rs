@@ -31,7 +31,7 @@ mod pose;
 
 pub use build::{Built, Handles};
 pub use error::ModelError;
-pub use joint::{JointKind, JointSpring, ModelJoint};
+pub use joint::{JOINT_SPRING_KIND, JointKind, JointSpring, JointSpringElement, ModelJoint};
 pub use model::{
     Model, ModelAxes, ModelBody, ModelBushing, ModelInput, ModelOutput, ModelParameter, ModelShape,
     ModelSpring,
