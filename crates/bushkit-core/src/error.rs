@@ -57,6 +57,18 @@ pub enum CoreError {
         /// Simulation time \[s\].
         time: f64,
     },
+    /// The linear system of an implicit step could not be solved (a body without mass or
+    /// inertia on an unlocked axis, or non-finite element Jacobians).
+    #[error(
+        "implicit step at t = {time:.6} s: the linear system over {bodies} dynamic bodies is singular \
+         (a dynamic body without mass or inertia, or non-finite element Jacobians?)"
+    )]
+    SingularImplicitStep {
+        /// Simulation time \[s\].
+        time: f64,
+        /// Number of dynamic bodies in the system.
+        bodies: usize,
+    },
     /// Bad world options.
     #[error("invalid world option: {0}")]
     InvalidOption(String),

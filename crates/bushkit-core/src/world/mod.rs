@@ -69,6 +69,7 @@
 //! survive.
 
 mod energy;
+mod implicit;
 mod options;
 mod program;
 mod stability;
@@ -81,7 +82,8 @@ use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
 pub use energy::Energy;
-pub use options::{DampingVelocity, TimeStepPolicy, WorldOptions};
+pub use implicit::ImplicitAccuracy;
+pub use options::{DampingVelocity, Integrator, TimeStepPolicy, WorldOptions};
 pub use stability::StabilityEstimate;
 
 use crate::bushing::Bushing;
@@ -133,6 +135,8 @@ pub struct World {
     stability_cache: Option<(SetsKey, StabilityEstimate)>,
     /// Temporary working memory of `apply_forces`.
     workspace: ForceWorkspace,
+    /// The implicit integrator's structure and working memory (built on the first implicit step).
+    implicit: Option<Box<implicit::Implicit>>,
 }
 
 /// The bodies of a [`World`] as the model knows them: names both ways, the ground and the
@@ -200,6 +204,7 @@ impl World {
             program: None,
             stability_cache: None,
             workspace: ForceWorkspace::default(),
+            implicit: None,
         };
         w.registry.names.insert(ground, "ground".into());
         w.registry.handles.insert("ground".into(), ground);
@@ -222,6 +227,11 @@ impl World {
     pub fn set_gravity(&mut self, g: Vector) {
         self.options.gravity = g;
         self.physics.gravity = g;
+    }
+    /// Change the integrator.
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.options.integrator = integrator;
+        self.previous_velocity.clear();
     }
     /// Change the time-step policy.
     pub fn set_time_step_policy(&mut self, p: TimeStepPolicy) {
@@ -311,7 +321,8 @@ impl World {
             .chain(self.custom.iter().map(|(_, e)| e.as_ref()))
     }
 
-    /// Number of substeps `step()` will take, or the error it will return.
+    /// Number of substeps `step()` will take, or the error it will return (always one step with
+    /// [`Integrator::Implicit`], which skips the explicit stability check).
     pub fn substeps(&mut self) -> Result<usize, CoreError> {
         let dt = self.options.dt;
         if !(dt.is_finite() && dt > 0.0) {
@@ -319,7 +330,9 @@ impl World {
                 "dt must be finite and > 0, got {dt}"
             )));
         }
-        if self.options.time_step == TimeStepPolicy::Unchecked {
+        if self.options.time_step == TimeStepPolicy::Unchecked
+            || self.options.integrator == Integrator::Implicit
+        {
             return Ok(1);
         }
         let (safety, policy) = (self.options.stability_safety, self.options.time_step);
@@ -340,9 +353,15 @@ impl World {
         }
     }
 
-    /// Advance by `dt` (in substeps if the policy asks for them).
+    /// Advance by `dt` (in substeps if the policy asks for them; one implicit step with
+    /// [`Integrator::Implicit`]).
     pub fn step(&mut self) -> Result<(), CoreError> {
         let n = self.substeps()?;
+        if self.options.integrator == Integrator::Implicit {
+            // The dampers see the state's own velocity: no half-step history.
+            self.previous_velocity.clear();
+            return self.advance_implicit(self.options.dt);
+        }
         let h = self.options.dt / n as f64;
         for _ in 0..n {
             self.advance(h)?;

@@ -1,4 +1,4 @@
-//! [`WorldOptions`] and the choices they hold: time-step policy and damping velocity.
+//! [`WorldOptions`] and the choices they hold: integrator, time-step policy and damping velocity.
 
 use rapier3d_f64::math::Vector;
 
@@ -31,8 +31,26 @@ pub struct WorldOptions {
     pub time_step: TimeStepPolicy,
     /// Fraction of the estimated critical step that is accepted (0 < s ≤ 1).
     pub stability_safety: f64,
-    /// Which velocity the elements' dampers see.
+    /// Which velocity the elements' dampers see (explicit integrator only).
     pub damping_velocity: DampingVelocity,
+    /// How the element forces are integrated.
+    pub integrator: Integrator,
+}
+
+/// How [`World::step`] integrates the element forces.
+///
+/// See the [`world`](super) module documentation (implicit integration) and ADR 0005.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// rapier's symplectic Euler with the element forces of the current state (the default):
+    /// conditionally stable, checked by the [`TimeStepPolicy`].
+    #[default]
+    Explicit,
+    /// Linearly implicit trapezoidal rule on the element forces, with the elements' exact
+    /// Jacobians: A-stable, no numerical damping, relative period error ≈ (ω·dt)²/12 (see
+    /// [`World::implicit_accuracy`]). The explicit stability check is skipped and the dampers
+    /// see the state's own velocity ([`WorldOptions::damping_velocity`] is ignored).
+    Implicit,
 }
 
 /// The velocity used for damping forces.
@@ -58,6 +76,7 @@ impl Default for WorldOptions {
             time_step: TimeStepPolicy::Error,
             stability_safety: 1.0,
             damping_velocity: DampingVelocity::HalfStep,
+            integrator: Integrator::Explicit,
         }
     }
 }

@@ -1,0 +1,719 @@
+//! The implicit step of a [`World`] ([`Integrator::Implicit`]): a linearly implicit trapezoidal
+//! rule on the element forces, stepped through rapier so that joints and contacts keep working.
+//!
+//! # The scheme
+//!
+//! Let `h` be the step, `F(x, v)` the element wrenches plus gravity on every dynamic body (six
+//! rows per body, world axes, at the centre of mass), `D = ∂F/∂x` and `E = ∂F/∂v` their exact
+//! Jacobians ([`ForceElement::jacobians`]) and `M` the block-diagonal mass matrix (mass, world
+//! inertia). One step solves
+//!
+//! ```text
+//! (M − (h/2)·E − (h²/4)·D) · Δv = h·F_n + (h²/2)·D·v_n + (h/2)·(D_b·Δx_b + E_b·Δv_b)
+//! ```
+//!
+//! where the last term is the known motion of prescribed (and kinematic) bodies over the step,
+//! through the base columns `D_b`, `E_b` of the Jacobians. This is the trapezoidal rule
+//! `v_{n+1} = v_n + (h/2)·M⁻¹(F_n + F_{n+1})`, `x_{n+1} = x_n + (h/2)(v_n + v_{n+1})` with `F_{n+1}`
+//! linearised about the state at `t_n`.
+//!
+//! rapier's position update is `x_{n+1} = x_n + h·v` with the velocity after its constraint solve,
+//! so each dynamic body is handed the trapezoid's mean velocity `v_n + Δv/2` (with gravity and user
+//! forces off for that step: they are in `F`), rapier steps (joint and contact impulses act on that
+//! velocity once), and afterwards each body's velocity is set to `v_rapier + Δv/2`. Without
+//! constraints this is exactly the trapezoidal rule: A-stable, no numerical damping, a relative
+//! period error of `ωh / (2·atan(ωh/2)) − 1 ≈ (ωh)²/12`.
+//!
+//! # Joints
+//!
+//! With rapier impulse joints on dynamic bodies, `Δv` must respect the joints (else the effective
+//! masses of the prediction are wrong and stiff loops closed by bushings blow up). The world's
+//! [`JointTree`] gives `J`, the body twists per joint-coordinate rate; the step then solves the
+//! reduced system `(Jᵀ A J)·Δy = Jᵀ b` and uses `Δv = J·Δy`.
+//!
+//! # Linear algebra
+//!
+//! Without joints, the body blocks are ordered once (reverse Cuthill–McKee on the element graph)
+//! and the system is factored as a band matrix (LU without pivoting: the matrix is
+//! `M + (h/2)C + (h²/4)K`, close to symmetric positive definite; a pivot that is not positive falls
+//! back to a dense LU with pivoting). With joints the reduced `r × r` system is dense and factored
+//! by LU with partial pivoting.
+
+use std::collections::HashMap;
+
+use nalgebra::{DMatrix, DVector, Matrix6};
+use rapier3d_f64::dynamics::{LockedAxes, RigidBodyHandle};
+use rapier3d_f64::math::Vector;
+
+use super::{SetsKey, World, diverged, name_of};
+#[cfg(doc)]
+use crate::element::ForceElement;
+use crate::element::{BodyState, Matrix12};
+use crate::error::CoreError;
+
+#[cfg(doc)]
+use super::Integrator;
+
+/// The accuracy of the implicit step at the world's time step ([`World::implicit_accuracy`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImplicitAccuracy {
+    /// The time step \[s\].
+    pub dt: f64,
+    /// Estimated largest angular frequency of the element modes [rad/s] (the upper bound of
+    /// [`World::stability`]).
+    pub omega_max: f64,
+    /// Relative period error of that mode, `(ω_max·dt)²/12` (the trapezoidal rule lengthens
+    /// periods; its amplitude is exact).
+    pub period_error: f64,
+    /// Frequency \[Hz\] up to which the relative period error stays below 1 %:
+    /// `√0.12 / (2π·dt)`.
+    pub accurate_below_hz: f64,
+    /// The element that sets `omega_max`.
+    pub element: String,
+    /// The body that sets `omega_max`.
+    pub body: String,
+}
+
+impl ImplicitAccuracy {
+    /// A warning when the stiffest element mode has a period error above 1 % (the step is stable,
+    /// but that mode is not resolved), `None` otherwise.
+    pub fn warning(&self) -> Option<String> {
+        (self.period_error > 0.01).then(|| {
+            format!(
+                "implicit step {:.3e} s: the stiffest element mode (element '{}' on body '{}', \
+                 ω_max ≈ {:.1} rad/s, {:.1} Hz) has an estimated period error of {:.1} %; \
+                 responses are accurate to 1 % only below {:.1} Hz",
+                self.dt,
+                self.element,
+                self.body,
+                self.omega_max,
+                self.omega_max / std::f64::consts::TAU,
+                100.0 * self.period_error,
+                self.accurate_below_hz
+            )
+        })
+    }
+}
+
+impl World {
+    /// The estimated accuracy of the implicit step at the current `dt`: the relative period
+    /// error `(ω_max·dt)²/12` of the stiffest element mode (ω_max from [`World::stability`], an
+    /// upper bound) and the frequency up to which the period error stays below 1 %.
+    pub fn implicit_accuracy(&self) -> ImplicitAccuracy {
+        let s = self.stability();
+        let dt = self.options.dt;
+        let x = s.omega_max * dt;
+        ImplicitAccuracy {
+            dt,
+            omega_max: s.omega_max,
+            period_error: x * x / 12.0,
+            accurate_below_hz: 0.12f64.sqrt() / (std::f64::consts::TAU * dt),
+            element: s.element,
+            body: s.body,
+        }
+    }
+}
+
+/// One end of an element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum End {
+    /// The world frame (`None`).
+    World,
+    /// Dynamic body (row block index).
+    Dynamic(usize),
+    /// A fixed, kinematic or prescribed body (index into `bases`).
+    Base(usize),
+}
+
+/// What the cached structure depends on.
+#[derive(Clone, Debug, PartialEq)]
+struct Key {
+    sets: SetsKey,
+    joints: usize,
+    prescribed: usize,
+}
+
+/// The solver of the step's linear system.
+enum Solver {
+    /// No joints: body coordinates (unlocked axes) in band order.
+    Band {
+        /// Coordinate of each dynamic body's axis (`None`: locked).
+        coord: Vec<[Option<usize>; 6]>,
+        band: Band,
+        /// Right-hand side and solution in band order.
+        x: Vec<f64>,
+    },
+}
+
+/// The implicit integrator's structure and working memory (rebuilt when the model changes).
+pub(super) struct Implicit {
+    key: Key,
+    /// Dynamic bodies, sorted by handle: row block `i` = `6i..6i+6`.
+    dynamic: Vec<RigidBodyHandle>,
+    /// Non-dynamic bodies some element touches.
+    bases: Vec<RigidBodyHandle>,
+    /// The two ends of each element, in `World::elements()` order.
+    ends: Vec<[End; 2]>,
+    solver: Solver,
+    /// States of the dynamic bodies at `t_n`.
+    states: Vec<BodyState>,
+    /// States of the base bodies at `t_n`.
+    base_states: Vec<BodyState>,
+    /// Motion of each base body over the step: `(Δx, Δφ, Δv, Δω)`.
+    base_motion: Vec<[f64; 12]>,
+    /// Mass blocks (mass, world inertia).
+    mass: Vec<Matrix6<f64>>,
+    /// Per element: `−(h/2)·E_e − (h²/4)·D_e` (12 × 12).
+    element_matrix: Vec<Matrix12>,
+    /// Right-hand side over the body coordinates (6 per dynamic body).
+    rhs: Vec<f64>,
+    /// The solution `Δv` over the body coordinates (6 per dynamic body).
+    dv: Vec<f64>,
+}
+
+/// The dense fallback: LU with partial pivoting (allocates; only when a band pivot failed).
+fn dense_solve(a: DMatrix<f64>, b: &[f64]) -> Option<Vec<f64>> {
+    let lu = a.lu();
+    let x = lu.solve(&DVector::from_column_slice(b))?;
+    x.iter().all(|v| v.is_finite()).then(|| x.as_slice().to_vec())
+}
+
+impl Implicit {
+    fn key_of(w: &World) -> Key {
+        Key {
+            sets: w.sets_key(),
+            joints: w.physics.impulse_joints.len(),
+            prescribed: w.registry.prescribed.len(),
+        }
+    }
+
+    fn build(w: &World) -> Result<Self, CoreError> {
+        let mut dynamic = Vec::new();
+        let mut index = HashMap::new();
+        for (h, rb) in w.physics.bodies.iter() {
+            if rb.is_dynamic() {
+                index.insert(h, dynamic.len());
+                dynamic.push(h);
+            }
+        }
+        let mut bases = Vec::new();
+        let mut base_index = HashMap::new();
+        let mut ends = Vec::new();
+        for e in w.elements() {
+            let mut pair = [End::World; 2];
+            for (k, (h, which)) in e
+                .bodies()
+                .into_iter()
+                .zip(["first body", "second body"])
+                .enumerate()
+            {
+                let Some(h) = h else { continue };
+                if let Some(&i) = index.get(&h) {
+                    pair[k] = End::Dynamic(i);
+                } else if w.physics.bodies.contains(h) {
+                    let j = *base_index.entry(h).or_insert_with(|| {
+                        bases.push(h);
+                        bases.len() - 1
+                    });
+                    pair[k] = End::Base(j);
+                } else {
+                    return Err(CoreError::UnknownBody {
+                        element: e.name().to_string(),
+                        which: which.to_string(),
+                    });
+                }
+            }
+            ends.push(pair);
+        }
+        if let Some((_, j)) = w.physics.impulse_joints.iter().find(|(_, j)| {
+            [j.body1(), j.body2()]
+                .iter()
+                .any(|h| w.physics.bodies.get(*h).is_some_and(|rb| rb.is_dynamic()))
+        }) {
+            return Err(CoreError::InvalidOption(format!(
+                "the implicit integrator does not support impulse joints on dynamic bodies yet \
+                 (joint between '{}' and '{}')",
+                name_of(&w.registry.names, j.body1()),
+                name_of(&w.registry.names, j.body2())
+            )));
+        }
+        let n = dynamic.len();
+        let (coord, bw) = band_order(w, &dynamic, &ends);
+        let m = coord.iter().flatten().flatten().count();
+        let solver = Solver::Band {
+            coord,
+            band: Band::new(m, bw),
+            x: vec![0.0; m],
+        };
+        Ok(Self {
+            key: Self::key_of(w),
+            states: vec![BodyState::WORLD; n],
+            base_states: vec![BodyState::WORLD; bases.len()],
+            base_motion: vec![[0.0; 12]; bases.len()],
+            mass: vec![Matrix6::zeros(); n],
+            element_matrix: vec![Matrix12::zeros(); ends.len()],
+            rhs: vec![0.0; 6 * n],
+            dv: vec![0.0; 6 * n],
+            dynamic,
+            bases,
+            ends,
+            solver,
+        })
+    }
+
+    /// Whether this structure still describes `w`.
+    fn is_current(&self, w: &World) -> bool {
+        self.key == Self::key_of(w)
+            && w.physics.bodies.iter().filter(|(_, rb)| rb.is_dynamic()).count() == self.dynamic.len()
+            && self
+                .dynamic
+                .iter()
+                .all(|h| w.physics.bodies.get(*h).is_some_and(|rb| rb.is_dynamic()))
+    }
+}
+
+/// Order the dynamic bodies by reverse Cuthill–McKee on the graph of elements joining two of
+/// them, number their unlocked axes in that order, and return the coordinates and the half
+/// bandwidth.
+fn band_order(w: &World, dynamic: &[RigidBodyHandle], ends: &[[End; 2]]) -> (Vec<[Option<usize>; 6]>, usize) {
+    let n = dynamic.len();
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for e in ends {
+        if let [End::Dynamic(a), End::Dynamic(b)] = *e
+            && a != b
+        {
+            adj[a].push(b);
+            adj[b].push(a);
+        }
+    }
+    for a in &mut adj {
+        a.sort_unstable();
+        a.dedup();
+    }
+    let order = reverse_cuthill_mckee(&adj);
+    let flags = [
+        LockedAxes::TRANSLATION_LOCKED_X,
+        LockedAxes::TRANSLATION_LOCKED_Y,
+        LockedAxes::TRANSLATION_LOCKED_Z,
+        LockedAxes::ROTATION_LOCKED_X,
+        LockedAxes::ROTATION_LOCKED_Y,
+        LockedAxes::ROTATION_LOCKED_Z,
+    ];
+    let mut coord = vec![[None; 6]; n];
+    let mut next = 0;
+    for &i in &order {
+        let locked = w
+            .physics
+            .bodies
+            .get(dynamic[i])
+            .map_or(LockedAxes::empty(), |rb| rb.locked_axes());
+        for (a, f) in flags.iter().enumerate() {
+            if !locked.contains(*f) {
+                coord[i][a] = Some(next);
+                next += 1;
+            }
+        }
+    }
+    let span = |i: usize| -> (usize, usize) {
+        let c = coord[i].iter().flatten();
+        (
+            c.clone().copied().min().unwrap_or(0),
+            c.copied().max().unwrap_or(0),
+        )
+    };
+    let mut bw = 0;
+    for i in 0..n {
+        let (lo, hi) = span(i);
+        bw = bw.max(hi - lo);
+        for &j in &adj[i] {
+            let (lo2, hi2) = span(j);
+            bw = bw.max(hi.max(hi2) - lo.min(lo2));
+        }
+    }
+    (coord, bw)
+}
+
+/// Reverse Cuthill–McKee ordering of a graph given by sorted adjacency lists: each connected
+/// component from a node of least degree, neighbours visited by increasing degree.
+fn reverse_cuthill_mckee(adj: &[Vec<usize>]) -> Vec<usize> {
+    let n = adj.len();
+    let mut seen = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    let mut by_degree: Vec<usize> = (0..n).collect();
+    by_degree.sort_by_key(|&i| (adj[i].len(), i));
+    for &start in &by_degree {
+        if seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let first = order.len();
+        order.push(start);
+        let mut head = first;
+        while head < order.len() {
+            let u = order[head];
+            head += 1;
+            let mut next: Vec<usize> = adj[u].iter().copied().filter(|&v| !seen[v]).collect();
+            next.sort_by_key(|&v| (adj[v].len(), v));
+            for v in next {
+                seen[v] = true;
+                order.push(v);
+            }
+        }
+    }
+    order.reverse();
+    order
+}
+
+/// A square band matrix with equal lower and upper half bandwidth, factored in place by LU
+/// without pivoting.
+struct Band {
+    n: usize,
+    bw: usize,
+    /// Row-major: entry `(i, j)` at `i·(2bw+1) + (j + bw − i)`.
+    data: Vec<f64>,
+    /// The matrix before factoring (for the dense fallback).
+    backup: Vec<f64>,
+}
+
+impl Band {
+    fn new(n: usize, bw: usize) -> Self {
+        Self {
+            n,
+            bw,
+            data: vec![0.0; n * (2 * bw + 1)],
+            backup: vec![0.0; n * (2 * bw + 1)],
+        }
+    }
+    fn clear(&mut self) {
+        self.data.iter_mut().for_each(|x| *x = 0.0);
+    }
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> usize {
+        i * (2 * self.bw + 1) + (j + self.bw - i)
+    }
+    #[inline]
+    fn add(&mut self, i: usize, j: usize, v: f64) {
+        let k = self.at(i, j);
+        self.data[k] += v;
+    }
+    /// The matrix as it was before `factor`, dense.
+    fn backup_dense(&self) -> DMatrix<f64> {
+        let mut a = DMatrix::zeros(self.n, self.n);
+        for i in 0..self.n {
+            for j in i.saturating_sub(self.bw)..(i + self.bw + 1).min(self.n) {
+                a[(i, j)] = self.backup[self.at(i, j)];
+            }
+        }
+        a
+    }
+    /// Factor in place; `false` if a pivot is not positive and finite (the caller then falls back
+    /// to a pivoted dense LU of [`Band::backup_dense`]).
+    fn factor(&mut self) -> bool {
+        self.backup.copy_from_slice(&self.data);
+        let (n, bw, w) = (self.n, self.bw, 2 * self.bw + 1);
+        for k in 0..n {
+            let pivot = self.data[k * w + bw];
+            if !(pivot > 0.0 && pivot.is_finite()) {
+                return false;
+            }
+            let end = (k + bw + 1).min(n);
+            for i in k + 1..end {
+                let ik = i * w + (k + bw - i);
+                let l = self.data[ik] / pivot;
+                if l == 0.0 {
+                    continue;
+                }
+                self.data[ik] = l;
+                // Row i, columns k+1..end, against row k.
+                let (ri, rk) = (i * w + bw - i, k * w + bw - k);
+                for j in k + 1..end {
+                    self.data[ri + j] -= l * self.data[rk + j];
+                }
+            }
+        }
+        true
+    }
+    /// Solve with the factors in place.
+    fn solve(&self, x: &mut [f64]) {
+        let (n, bw, w) = (self.n, self.bw, 2 * self.bw + 1);
+        for i in 0..n {
+            let r = i * w + bw - i;
+            let mut s = x[i];
+            for j in i.saturating_sub(bw)..i {
+                s -= self.data[r + j] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..n).rev() {
+            let r = i * w + bw - i;
+            let mut s = x[i];
+            for j in i + 1..(i + bw + 1).min(n) {
+                s -= self.data[r + j] * x[j];
+            }
+            x[i] = s / self.data[r + i];
+        }
+    }
+}
+
+/// The body-coordinate row of element row `r` (0..12) at end `end`, if that end is dynamic.
+#[inline]
+fn dyn_row(end: End, r: usize) -> Option<usize> {
+    match end {
+        End::Dynamic(i) => Some(6 * i + r),
+        _ => None,
+    }
+}
+
+/// Mass block of a rapier body: mass on the translations, world inertia on the rotations.
+fn mass_block(rb: &rapier3d_f64::dynamics::RigidBody) -> Matrix6<f64> {
+    let mp = &rb.mass_properties().local_mprops;
+    let r = rapier3d_f64::glamx::DMat3::from_quat(rb.position().rotation);
+    let i_world = r * mp.reconstruct_inertia_matrix() * r.transpose();
+    let mut m = Matrix6::zeros();
+    for a in 0..3 {
+        m[(a, a)] = mp.mass();
+        for b in 0..3 {
+            m[(3 + a, 3 + b)] = i_world.col(b)[a];
+        }
+    }
+    m
+}
+
+fn twist(s: &BodyState) -> [f64; 6] {
+    let (v, w) = (s.linvel, s.angvel);
+    [v.x, v.y, v.z, w.x, w.y, w.z]
+}
+
+impl World {
+    /// Refresh the implicit structure if the model changed.
+    fn ensure_implicit(&mut self) -> Result<(), CoreError> {
+        if self.implicit.as_ref().is_none_or(|i| !i.is_current(self)) {
+            self.implicit = None;
+            self.implicit = Some(Box::new(Implicit::build(self)?));
+        }
+        Ok(())
+    }
+
+    /// One implicit step of length `h`.
+    pub(super) fn advance_implicit(&mut self, h: f64) -> Result<(), CoreError> {
+        self.ensure_implicit()?;
+        let Some(mut imp) = self.implicit.take() else {
+            return Ok(());
+        };
+        let result = self.implicit_step(&mut imp, h);
+        self.implicit = Some(imp);
+        result
+    }
+
+    fn implicit_step(&mut self, imp: &mut Implicit, h: f64) -> Result<(), CoreError> {
+        let t = self.time;
+        let (v_cap, v_warn2) = self.velocity_cap();
+        // States at t_n: dynamic bodies as rapier holds them (velocity in step with position),
+        // bases as the elements see them, and the bases' motion over the step.
+        for (i, hb) in imp.dynamic.iter().enumerate() {
+            let Some(rb) = self.physics.bodies.get(*hb) else {
+                continue;
+            };
+            let s = BodyState::of(rb);
+            let finite = s.is_finite();
+            if !finite || s.linvel.length_squared() >= v_warn2 {
+                return Err(diverged(&self.registry.names, *hb, t, finite, v_cap));
+            }
+            imp.states[i] = s;
+            imp.mass[i] = mass_block(rb);
+        }
+        for (k, hb) in imp.bases.iter().enumerate() {
+            let now = self.state(Some(*hb)).unwrap_or(BodyState::WORLD);
+            let next = match self.registry.prescribed.iter().find(|(p, _)| p == hb) {
+                Some((_, m)) => m(t + h),
+                None => {
+                    // A kinematic body moves on with its velocity; a fixed one stays.
+                    let mut s = now;
+                    s.world_from_body = crate::math::perturb_pose(
+                        &now.world_from_body,
+                        now.local_com,
+                        now.linvel * h,
+                        now.angvel * h,
+                    );
+                    s
+                }
+            };
+            let dx = next.world_com() - now.world_com();
+            let dphi = (next.world_from_body.rotation * now.world_from_body.rotation.inverse())
+                .normalize()
+                .to_scaled_axis();
+            let (dv, dw) = (next.linvel - now.linvel, next.angvel - now.angvel);
+            imp.base_states[k] = now;
+            imp.base_motion[k] = [
+                dx.x, dx.y, dx.z, dphi.x, dphi.y, dphi.z, dv.x, dv.y, dv.z, dw.x, dw.y, dw.z,
+            ];
+        }
+        // F_n (gravity and elements), the element matrices and the right-hand side.
+        let g = self.options.gravity;
+        for (i, hb) in imp.dynamic.iter().enumerate() {
+            let scale = self.physics.bodies.get(*hb).map_or(1.0, |rb| rb.gravity_scale());
+            let f = g * (imp.mass[i][(0, 0)] * scale);
+            let r = &mut imp.rhs[6 * i..6 * i + 6];
+            r.copy_from_slice(&[h * f.x, h * f.y, h * f.z, 0.0, 0.0, 0.0]);
+        }
+        let (h2, h4, hh2) = (0.5 * h, 0.25 * h * h, 0.5 * h * h);
+        for (ei, e) in self.elements().enumerate() {
+            let ends = imp.ends[ei];
+            if !ends.iter().any(|x| matches!(x, End::Dynamic(_))) {
+                continue;
+            }
+            let state = |end: End| match end {
+                End::World => BodyState::WORLD,
+                End::Dynamic(i) => imp.states[i],
+                End::Base(k) => imp.base_states[k],
+            };
+            let (sa, sb) = (state(ends[0]), state(ends[1]));
+            let w = e.wrench(&sa, &sb).to_array();
+            if !w.iter().sum::<f64>().is_finite() {
+                return Err(CoreError::NonFiniteForce {
+                    element: e.name().to_string(),
+                    time: t,
+                });
+            }
+            let jac = e.jacobians(&sa, &sb);
+            let (jq, jv) = (&jac.d_position, &jac.d_velocity);
+            // Per column: the velocity it multiplies in (h²/2)·D·v_n, or the base motion.
+            let mut vel = [0.0; 12];
+            let mut base = [0.0; 24];
+            let mut has_base = false;
+            for (k, end) in ends.iter().enumerate() {
+                match *end {
+                    End::Dynamic(i) => vel[6 * k..6 * k + 6].copy_from_slice(&twist(&imp.states[i])),
+                    End::Base(b) => {
+                        let m = &imp.base_motion[b];
+                        base[6 * k..6 * k + 6].copy_from_slice(&m[0..6]);
+                        base[12 + 6 * k..12 + 6 * k + 6].copy_from_slice(&m[6..12]);
+                        has_base = true;
+                    }
+                    End::World => {}
+                }
+            }
+            for r in 0..12 {
+                let Some(row) = dyn_row(ends[r / 6], r % 6) else {
+                    continue;
+                };
+                let mut s = h * w[r];
+                for c in 0..12 {
+                    s += hh2 * jq[(r, c)] * vel[c];
+                }
+                if has_base {
+                    for c in 0..12 {
+                        s += h2 * (jq[(r, c)] * base[c] + jv[(r, c)] * base[12 + c]);
+                    }
+                }
+                imp.rhs[row] += s;
+            }
+            imp.element_matrix[ei] = -(jv * h2) - jq * h4;
+        }
+        self.solve_implicit(imp)?;
+        self.finish_implicit(imp, h)
+    }
+
+    /// Assemble and solve the step's linear system into `imp.dv`.
+    fn solve_implicit(&self, imp: &mut Implicit) -> Result<(), CoreError> {
+        let singular = CoreError::SingularImplicitStep {
+            time: self.time,
+            bodies: imp.dynamic.len(),
+        };
+        match &mut imp.solver {
+            Solver::Band { coord, band, x } => {
+                band.clear();
+                for (i, m) in imp.mass.iter().enumerate() {
+                    for a in 0..6 {
+                        let Some(ca) = coord[i][a] else { continue };
+                        for b in 0..6 {
+                            if let Some(cb) = coord[i][b] {
+                                band.add(ca, cb, m[(a, b)]);
+                            }
+                        }
+                    }
+                }
+                for (ei, ends) in imp.ends.iter().enumerate() {
+                    let a = &imp.element_matrix[ei];
+                    for r in 0..12 {
+                        let End::Dynamic(i) = ends[r / 6] else { continue };
+                        let Some(cr) = coord[i][r % 6] else { continue };
+                        for c in 0..12 {
+                            let End::Dynamic(j) = ends[c / 6] else { continue };
+                            if let Some(cc) = coord[j][c % 6] {
+                                band.add(cr, cc, a[(r, c)]);
+                            }
+                        }
+                    }
+                }
+                for (i, cs) in coord.iter().enumerate() {
+                    for (a, c) in cs.iter().enumerate() {
+                        if let Some(c) = c {
+                            x[*c] = imp.rhs[6 * i + a];
+                        }
+                    }
+                }
+                if band.factor() {
+                    band.solve(x);
+                } else {
+                    let y = dense_solve(band.backup_dense(), x).ok_or(singular)?;
+                    x.copy_from_slice(&y);
+                }
+                imp.dv.iter_mut().for_each(|v| *v = 0.0);
+                for (i, cs) in coord.iter().enumerate() {
+                    for (a, c) in cs.iter().enumerate() {
+                        if let Some(c) = c {
+                            imp.dv[6 * i + a] = x[*c];
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Hand rapier the mean velocity, step it, and set the end-of-step velocity.
+    fn finish_implicit(&mut self, imp: &Implicit, h: f64) -> Result<(), CoreError> {
+        for (i, hb) in imp.dynamic.iter().enumerate() {
+            let Some(rb) = self.physics.bodies.get_mut(*hb) else {
+                continue;
+            };
+            let d = &imp.dv[6 * i..6 * i + 6];
+            let s = &imp.states[i];
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+            rb.set_linvel(s.linvel + 0.5 * Vector::new(d[0], d[1], d[2]), true);
+            rb.set_angvel(s.angvel + 0.5 * Vector::new(d[3], d[4], d[5]), true);
+        }
+        let t_next = self.time + h;
+        for (hb, m) in &self.registry.prescribed {
+            if let Some(rb) = self.physics.bodies.get_mut(*hb) {
+                rb.set_next_kinematic_position(m(t_next).world_from_body);
+            }
+        }
+        // Gravity is in F (and so in Δv).
+        self.physics.gravity = Vector::ZERO;
+        self.physics.integration_parameters.dt = h;
+        self.physics.integration_parameters.num_solver_iterations = 1;
+        self.physics.step();
+        self.physics.gravity = self.options.gravity;
+        self.time = t_next;
+        for (i, hb) in imp.dynamic.iter().enumerate() {
+            let Some(rb) = self.physics.bodies.get_mut(*hb) else {
+                continue;
+            };
+            let d = &imp.dv[6 * i..6 * i + 6];
+            let (v, w) = (rb.linvel(), rb.angvel());
+            rb.set_linvel(v + 0.5 * Vector::new(d[0], d[1], d[2]), true);
+            rb.set_angvel(w + 0.5 * Vector::new(d[3], d[4], d[5]), true);
+        }
+        if let Some(&bad) = self.physics.quarantine().bodies().first() {
+            return Err(CoreError::Diverged {
+                body: name_of(&self.registry.names, bad),
+                time: self.time,
+                what: crate::error::Divergence::Quarantined,
+            });
+        }
+        self.check_finite()
+    }
+}
