@@ -75,6 +75,9 @@ pub enum CoreError {
     /// A body name is already taken.
     #[error("a body named '{0}' is already in the world")]
     DuplicateBody(String),
+    /// The joints of the world do not form trees ([`crate::tree`]).
+    #[error(transparent)]
+    Tree(#[from] crate::tree::TreeError),
 }
 
 /// How a body was seen to diverge ([`CoreError::Diverged`]).

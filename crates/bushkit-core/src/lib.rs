@@ -17,6 +17,7 @@ pub mod set;
 pub mod spring;
 #[doc(hidden)]
 pub mod testing;
+pub mod tree;
 pub mod world;
 
 pub use bushing::{Bushing, BushingBuilder, Deflection, check_spd};
@@ -27,6 +28,7 @@ pub use element::{
 pub use error::{CoreError, Divergence};
 pub use set::{ElementHandle, ElementSet};
 pub use spring::{LinearSpring, LinearSpringBuilder};
+pub use tree::{Coordinate, CoordinateKind, JointKind, JointTree, TreeError};
 pub use world::{
     BushingHandle, BushingSet, CustomElementSet, DampingVelocity, Energy, LinearSpringHandle,
     LinearSpringSet, Prescribed, StabilityEstimate, TimeStepPolicy, World, WorldOptions,
