@@ -1,11 +1,12 @@
 //! A [`Model`] written back as a flat assembly file, and the conversion of the model crate's
 //! errors into positioned diagnostics.
 
-use bushkit_model::{Model, ModelError, ModelPose, ModelShape};
+use bushkit_model::{JointKind, Model, ModelError, ModelJoint, ModelPose, ModelShape};
 
 use crate::error::{AssemblyError, Diagnostic};
 use crate::schema::{
-    AssemblyFile, Axes, Body, Damping, Element, Inertia, Input, Output, Placement, Pose, Shape, Stiffness,
+    AssemblyFile, Axes, Body, Damping, Element, Inertia, Input, Joint, JointSpringSpec, JointType, Output,
+    Placement, Pose, Shape, Stiffness,
 };
 use crate::value::{MatrixRows, Value};
 
@@ -50,22 +51,13 @@ impl AssemblyFile {
     /// bodies, the declared axes. Loading it gives this model back (poses to rounding:
     /// rotations go through roll-pitch-yaw).
     ///
+    /// Joints are written with `at` and `child_at` (both frames in full), `Continuous` for a
+    /// revolute joint without limits.
+    ///
     /// # Errors
-    /// The assembly format has no joints: a model with joints is refused, naming the first
-    /// joint (export it as URDF or SDFormat instead).
+    /// A joint whose limits are one-sided (an infinite bound, as URDF may give): the assembly
+    /// format holds two finite limits or none; the error names the joint and where it comes from.
     pub fn from_model(model: &Model) -> Result<Self, AssemblyError> {
-        if let Some(j) = model.joints.first() {
-            return Err(AssemblyError::message(
-                &j.source,
-                format!(
-                    "joint `{}` ({}): the assembly format has no joints ({} in the model); \
-                     export as URDF or SDFormat",
-                    j.name,
-                    j.kind.label(),
-                    model.joints.len()
-                ),
-            ));
-        }
         let this = model;
         let pose = |p: &ModelPose| Pose::new(p.translation, p.rpy());
         let num3 = |v: [f64; 3]| Value::array(v);
@@ -146,6 +138,7 @@ impl AssemblyFile {
             free_length: Some(Value::Number(s.free_length)),
         }));
         file.elements = elements;
+        file.joints = this.joints.iter().map(joint).collect::<Result<_, _>>()?;
         file.inputs = this
             .inputs
             .iter()
@@ -169,4 +162,53 @@ impl AssemblyFile {
         });
         Ok(file)
     }
+}
+
+/// A model joint as the file writes it.
+fn joint(j: &ModelJoint) -> Result<Joint, AssemblyError> {
+    let pose = |p: &ModelPose| Pose::new(p.translation, p.rpy());
+    let limits = |l: Option<[f64; 2]>| -> Result<Option<[Value; 2]>, AssemblyError> {
+        match l {
+            None => Ok(None),
+            Some(l) if l.iter().all(|x| x.is_finite()) => Ok(Some(Value::array(l))),
+            Some(l) => Err(AssemblyError::message(
+                &j.source,
+                format!(
+                    "joint `{}` ({}): limits [{}, {}] are one-sided; the assembly format holds two finite limits or none",
+                    j.name,
+                    j.kind.label(),
+                    l[0],
+                    l[1]
+                ),
+            )),
+        }
+    };
+    let kind = match j.kind {
+        JointKind::Fixed => JointType::Fixed,
+        JointKind::Spherical => JointType::Ball,
+        JointKind::Revolute { axis, limits: None } => JointType::Continuous {
+            axis: Value::array(axis),
+        },
+        JointKind::Revolute { axis, limits: l } => JointType::Revolute {
+            axis: Value::array(axis),
+            limits: limits(l)?,
+        },
+        JointKind::Prismatic { axis, limits: l } => JointType::Prismatic {
+            axis: Value::array(axis),
+            limits: limits(l)?,
+        },
+    };
+    Ok(Joint {
+        name: j.name.clone(),
+        kind,
+        parent: j.parent.clone(),
+        child: j.child.clone(),
+        at: pose(&j.parent_from_joint),
+        child_at: Some(pose(&j.child_from_joint)),
+        damping: Value::Number(j.damping),
+        spring: j.spring.map(|s| JointSpringSpec {
+            stiffness: Value::Number(s.stiffness),
+            reference: Value::Number(s.reference),
+        }),
+    })
 }

@@ -8,14 +8,14 @@ use rapier3d_f64::glamx::DPose3;
 use rapier3d_f64::glamx::glam::{DMat3, DVec3};
 
 use crate::compile::{
-    BodyRef, CAttach, CBody, CBushing, CDamping, CInertia, CMatrix, CPoint, CPose, CShape, CSpring, CValue,
-    FrameSrc, Loc, Program, Rel,
+    BodyRef, CAttach, CBody, CBushing, CDamping, CInertia, CJoint, CJointKind, CMatrix, CPoint, CPose,
+    CShape, CSpring, CValue, FrameSrc, Loc, Program, Rel,
 };
 use crate::error::{MatrixDefect, ResolveError, Severity};
 use crate::mass::{damping_equal_ratio, damping_from_ratio, reduced_mass, spatial_mass_diagonal};
 use bushkit_model::{
-    Model, ModelBody, ModelBushing, ModelInput, ModelOutput, ModelParameter, ModelPose, ModelShape,
-    ModelSpring, mat3_rows, rpy_to_quat,
+    JointKind, JointSpring, Model, ModelBody, ModelBushing, ModelInput, ModelJoint, ModelOutput,
+    ModelParameter, ModelPose, ModelShape, ModelSpring, mat3_rows, rpy_to_quat,
 };
 
 const AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
@@ -212,6 +212,10 @@ impl Resolver<'_> {
         for s in &p.springs {
             springs.push(self.spring(s));
         }
+        let mut joints = Vec::with_capacity(p.joints.len());
+        for j in &p.joints {
+            joints.push(self.joint(j));
+        }
         let inputs: Vec<ModelInput> = p
             .inputs
             .iter()
@@ -259,7 +263,7 @@ impl Resolver<'_> {
             springs: springs.into_iter().collect::<Option<Vec<_>>>()?,
             inputs,
             outputs: outputs.into_iter().collect::<Option<Vec<_>>>()?,
-            joints: Vec::new(),
+            joints: joints.into_iter().collect::<Option<Vec<_>>>()?,
             axes: p.axes,
         })
     }
@@ -658,6 +662,165 @@ impl Resolver<'_> {
             free_length,
             source: self.p.loc_string(s.loc),
         })
+    }
+}
+
+/// Axes shorter than this have no direction.
+const MIN_AXIS_LENGTH: f64 = 1e-12;
+
+/// An axis whose length is this close to 1 is a unit vector already (a few ulps of rounding).
+const UNIT_TOL: f64 = 4.0 * f64::EPSILON;
+
+impl Resolver<'_> {
+    fn joint(&mut self, j: &CJoint) -> Option<ModelJoint> {
+        let name = &j.name;
+        let what = format!("joint `{name}`");
+        let kind = self.joint_kind(j, &what);
+        let at = self.attach(&j.at, j.parent, &format!("{what}: at"));
+        let child_from_joint = match (&j.child_at, at) {
+            (Some(p), _) => self.pose(p, &format!("{what}: child_at")),
+            (None, Some((world_from_joint, _))) => {
+                Some(self.world_from_body(j.child)?.inverse() * world_from_joint)
+            }
+            (None, None) => None,
+        };
+        let coordinate = matches!(j.kind, CJointKind::Revolute { .. } | CJointKind::Prismatic { .. });
+        let units = |rot: &str, lin: &str| {
+            if matches!(j.kind, CJointKind::Prismatic { .. }) {
+                lin.to_owned()
+            } else {
+                rot.to_owned()
+            }
+        };
+        let damping = self.num(&j.damping, || format!("{what}: damping"));
+        if let Some(c) = damping {
+            if c < 0.0 {
+                self.error(
+                    j.damping.loc,
+                    format!(
+                        "{what}: damping must be ≥ 0 {}, got {c}",
+                        units("N·m·s/rad", "N·s/m")
+                    ),
+                );
+            } else if c != 0.0 && !coordinate {
+                let label = kind.map_or("", |k| k.label());
+                self.error(
+                    j.damping.loc,
+                    format!(
+                        "{what}: a {label} joint has no coordinate to damp, damping must be 0, got {c} \
+                         (only revolute, continuous and prismatic joints have one)"
+                    ),
+                );
+            }
+        }
+        let spring = match &j.spring {
+            None => Some(None),
+            Some((k, q0)) => {
+                let k_num = self.num(k, || format!("{what}: spring stiffness"));
+                let q0 = self.num(q0, || format!("{what}: spring reference"));
+                if let Some(x) = k_num
+                    && x < 0.0
+                {
+                    self.error(
+                        k.loc,
+                        format!(
+                            "{what}: spring stiffness must be ≥ 0 {}, got {x}",
+                            units("N·m/rad", "N/m")
+                        ),
+                    );
+                }
+                match (k_num, q0) {
+                    (Some(stiffness), Some(reference)) if stiffness >= 0.0 => {
+                        Some(Some(JointSpring { stiffness, reference }))
+                    }
+                    _ => None,
+                }
+            }
+        };
+        let (kind, (_, parent_from_joint), child_from_joint, damping, spring) =
+            (kind?, at?, child_from_joint?, damping?, spring?);
+        if damping < 0.0 || (damping != 0.0 && !coordinate) {
+            return None;
+        }
+        Some(ModelJoint {
+            name: name.clone(),
+            kind,
+            parent: self.p.body_name(j.parent).to_owned(),
+            child: self.p.body_name(j.child).to_owned(),
+            parent_from_joint: ModelPose::from_pose(&parent_from_joint),
+            child_from_joint: ModelPose::from_pose(&child_from_joint),
+            damping,
+            spring,
+            source: self.p.loc_string(j.loc),
+        })
+    }
+
+    /// The kind with its unit axis and checked limits.
+    fn joint_kind(&mut self, j: &CJoint, what: &str) -> Option<JointKind> {
+        let axis_limits = |axis: &[CValue; 3],
+                           axis_loc: Loc,
+                           limits: &Option<([CValue; 2], Loc)>,
+                           unit: &str,
+                           r: &mut Self|
+         -> Option<([f64; 3], Option<[f64; 2]>)> {
+            let a = r.nums(axis, |k| format!("{what}: axis[{k}]"));
+            let l = limits
+                .as_ref()
+                .map(|(l, _)| r.nums(l, |k| format!("{what}: limits[{k}]")));
+            let a = a.and_then(|a| {
+                let v = DVec3::from_array(a);
+                if v.length() < MIN_AXIS_LENGTH {
+                    r.error(
+                        axis_loc,
+                        format!("{what}: axis {} is not a direction (its length is zero)", fmt3(a)),
+                    );
+                    return None;
+                }
+                // A unit vector (to rounding) is kept as written, so that writing a model
+                // and reading it back gives its axes bit for bit.
+                if (v.length() - 1.0).abs() <= UNIT_TOL {
+                    Some(a)
+                } else {
+                    Some(v.normalize().to_array())
+                }
+            });
+            let l = match (l, limits) {
+                (None, _) => Some(None),
+                (Some(Some([lo, hi])), Some((_, loc))) => {
+                    if lo > hi {
+                        r.error(
+                            *loc,
+                            format!("{what}: limits: lower {lo} {unit} > upper {hi} {unit}"),
+                        );
+                        None
+                    } else {
+                        Some(Some([lo, hi]))
+                    }
+                }
+                _ => None,
+            };
+            Some((a?, l?))
+        };
+        match &j.kind {
+            CJointKind::Fixed => Some(JointKind::Fixed),
+            CJointKind::Ball => Some(JointKind::Spherical),
+            CJointKind::Revolute {
+                axis,
+                axis_loc,
+                limits,
+            } => {
+                let (axis, limits) = axis_limits(axis, *axis_loc, limits, "rad", self)?;
+                Some(JointKind::Revolute { axis, limits })
+            }
+            CJointKind::Prismatic {
+                axis,
+                axis_loc,
+                limits,
+            } => {
+                let (axis, limits) = axis_limits(axis, *axis_loc, limits, "m", self)?;
+                Some(JointKind::Prismatic { axis, limits })
+            }
+        }
     }
 }
 

@@ -54,6 +54,9 @@ pub struct AssemblyFile {
     /// Bushings and springs.
     #[serde(default)]
     pub elements: Vec<Element>,
+    /// Joints between bodies (a tree: a loop of joints is an error).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joints: Vec<Joint>,
     /// Where base excitation enters.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub inputs: Vec<Input>,
@@ -94,6 +97,7 @@ impl AssemblyFile {
             bodies: Vec::new(),
             frames: Vec::new(),
             elements: Vec::new(),
+            joints: Vec::new(),
             inputs: Vec::new(),
             outputs: Vec::new(),
             tags: std::collections::BTreeMap::new(),
@@ -434,6 +438,84 @@ pub enum Damping {
         /// ζ (dimensionless, ≥ 0).
         zeta: Value,
     },
+}
+
+/// A joint between a parent and a child body:
+/// `Joint(name, kind, parent, child, at, child_at, damping, spring)`.
+///
+/// The joint frame J is `at` in the parent's frame and `child_at` in the child's frame; by
+/// default J is fixed to the child where the child is at rest in the file, so the joint is at
+/// its zero (its limits and spring reference count from there) in the pose the file describes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Joint", deny_unknown_fields)]
+pub struct Joint {
+    /// Unique joint name.
+    pub name: String,
+    /// What the joint leaves free, its axis and limits.
+    pub kind: JointType,
+    /// The parent body (`"ground"` allowed).
+    pub parent: String,
+    /// The child body (not `"ground"`).
+    pub child: String,
+    /// `parent_from_joint`: J in the parent body's frame (for `"ground"`, in this file's
+    /// assembly frame).
+    #[serde(default)]
+    pub at: Pose,
+    /// `child_from_joint`: J in the child body's frame; None = where J is when the child is at
+    /// rest in the file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub child_at: Option<Pose>,
+    /// Viscous damping on the joint coordinate, N·s/m (prismatic) or N·m·s/rad (revolute),
+    /// ≥ 0; only joints with one coordinate (revolute, continuous, prismatic) may have it.
+    #[serde(default, skip_serializing_if = "zero")]
+    pub damping: Value,
+    /// A linear spring on the joint coordinate (revolute, continuous, prismatic only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring: Option<JointSpringSpec>,
+}
+
+/// A joint's kind. Axes are directions in the joint frame (normalised on reading, not zero);
+/// limits `(lower, upper)` with lower ≤ upper, rad or m, counted from the joint's zero.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum JointType {
+    /// A weld: nothing is free.
+    Fixed,
+    /// Rotation about `axis`, within `limits` (rad) if given.
+    Revolute {
+        /// Axis in the joint frame.
+        axis: [Value; 3],
+        /// `(lower, upper)`, rad; None = free (a continuous joint).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        limits: Option<[Value; 2]>,
+    },
+    /// Rotation about `axis` without limits (a `Revolute` without `limits`).
+    Continuous {
+        /// Axis in the joint frame.
+        axis: [Value; 3],
+    },
+    /// Translation along `axis`, within `limits` (m) if given.
+    Prismatic {
+        /// Axis in the joint frame.
+        axis: [Value; 3],
+        /// `(lower, upper)`, m; None = free.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        limits: Option<[Value; 2]>,
+    },
+    /// Rotation only, about J's origin (a spherical joint).
+    Ball,
+}
+
+/// `Spring(stiffness, reference)`: generalized force `−stiffness·(q − reference)` on the joint
+/// coordinate q.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Spring", deny_unknown_fields)]
+pub struct JointSpringSpec {
+    /// N/m (prismatic) or N·m/rad (revolute), ≥ 0.
+    pub stiffness: Value,
+    /// The coordinate at which the spring is relaxed, m or rad (default 0: the file's pose).
+    #[serde(default, skip_serializing_if = "zero")]
+    pub reference: Value,
 }
 
 /// `Input(name, body)`: where base excitation enters.

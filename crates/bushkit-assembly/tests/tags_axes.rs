@@ -90,9 +90,11 @@ fn tags_and_axes_survive_the_flat_file() {
 }
 
 #[test]
-fn a_model_with_joints_is_refused_by_the_assembly_format_naming_the_joint() {
+fn a_models_joint_survives_the_flat_file_with_both_frames() {
     let mut m = top().into_model();
-    m.joints.push(ModelJoint {
+    // Both frames at the body origins although the bodies are 0.5 m apart: the joint frame is
+    // not where the child rests, so `child_at` must be written for the frames to come back.
+    let hinge = ModelJoint {
         name: "hinge".into(),
         kind: JointKind::Revolute {
             axis: [0.0, 1.0, 0.0],
@@ -105,12 +107,21 @@ fn a_model_with_joints_is_refused_by_the_assembly_format_naming_the_joint() {
         damping: 0.0,
         spring: None,
         source: "arm.urdf:12:3".into(),
-    });
-    let e = AssemblyFile::from_model(&m)
-        .expect_err("joints refused")
-        .to_string();
-    assert!(
-        e.starts_with("arm.urdf:12:3: error: joint `hinge` (continuous)"),
-        "{e}"
+    };
+    m.joints.push(hinge.clone());
+    let text = AssemblyFile::from_model(&m)
+        .and_then(|f| f.to_ron_string())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let back = Assembly::from_str(&text, "flat.ron").unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let j = back
+        .model()
+        .joint("hinge")
+        .unwrap_or_else(|| panic!("no hinge in\n{text}"));
+    assert_eq!(
+        ModelJoint {
+            source: hinge.source.clone(),
+            ..j.clone()
+        },
+        hinge
     );
 }

@@ -203,6 +203,39 @@ pub(crate) struct CSpring {
     pub free_length: Option<CValue>,
 }
 
+/// A compiled joint kind (`Continuous` is a `Revolute` without limits).
+#[derive(Clone, Debug)]
+pub(crate) enum CJointKind {
+    Fixed,
+    Revolute {
+        axis: [CValue; 3],
+        axis_loc: Loc,
+        limits: Option<([CValue; 2], Loc)>,
+    },
+    Prismatic {
+        axis: [CValue; 3],
+        axis_loc: Loc,
+        limits: Option<([CValue; 2], Loc)>,
+    },
+    Ball,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct CJoint {
+    pub name: String,
+    pub loc: Loc,
+    pub kind: CJointKind,
+    pub parent: BodyRef,
+    pub child: BodyRef,
+    /// J on the parent (in its frame, or in a scope's frame for a ground parent).
+    pub at: CAttach,
+    /// J in the child's frame; None: where J is with the child at rest.
+    pub child_at: Option<CPose>,
+    pub damping: CValue,
+    /// (stiffness, reference).
+    pub spring: Option<(CValue, CValue)>,
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct CInput {
     pub name: String,
@@ -231,6 +264,7 @@ pub(crate) struct Program {
     pub frames: Vec<CFrame>,
     pub bushings: Vec<CBushing>,
     pub springs: Vec<CSpring>,
+    pub joints: Vec<CJoint>,
     pub inputs: Vec<CInput>,
     pub outputs: Vec<COutput>,
     /// The top file's declared axes, normalised (checked).

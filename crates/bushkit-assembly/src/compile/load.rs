@@ -58,6 +58,7 @@ pub(super) struct Compiler {
     pub(super) raw_bodies: Vec<RawRef>,
     pub(super) raw_frames: Vec<RawRef>,
     pub(super) raw_elements: Vec<RawRef>,
+    pub(super) raw_joints: Vec<RawRef>,
     pub(super) raw_inputs: Vec<RawRef>,
     pub(super) raw_outputs: Vec<RawRef>,
     /// One per file instance whose `tags` map is not empty.
@@ -187,6 +188,7 @@ impl Compiler {
             spec.inputs.len(),
             spec.outputs.len(),
             usize::from(!spec.tags.is_empty()),
+            spec.joints.len(),
         );
         for (j, (name, value)) in params.into_iter().enumerate() {
             let path = [f("parameters"), ix(j)];
@@ -213,6 +215,7 @@ impl Compiler {
         push(&mut self.raw_inputs, counts.3);
         push(&mut self.raw_outputs, counts.4);
         push(&mut self.raw_tags, counts.5);
+        push(&mut self.raw_joints, counts.6);
     }
 
     pub(super) fn include(

@@ -14,8 +14,8 @@ use std::path::Path;
 
 use ir::Scope;
 pub(crate) use ir::{
-    BodyRef, CAttach, CBody, CBushing, CDamping, CInertia, CMatrix, CPoint, CPose, CShape, CSpring, CValue,
-    FrameSrc, Loc, Program, Rel,
+    BodyRef, CAttach, CBody, CBushing, CDamping, CInertia, CJoint, CJointKind, CMatrix, CPoint, CPose,
+    CShape, CSpring, CValue, FrameSrc, Loc, Program, Rel,
 };
 use load::Compiler;
 

@@ -70,5 +70,6 @@ pub fn without_sources(m: &bushkit_assembly::Model) -> bushkit_assembly::Model {
     m.bodies.iter_mut().for_each(|b| b.source.clear());
     m.bushings.iter_mut().for_each(|b| b.source.clear());
     m.springs.iter_mut().for_each(|b| b.source.clear());
+    m.joints.iter_mut().for_each(|j| j.source.clear());
     m
 }

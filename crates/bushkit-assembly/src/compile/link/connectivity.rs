@@ -1,14 +1,20 @@
 //! The connectivity warning: free bodies that no chain of elements holds.
 
 use super::Linker;
-use crate::compile::ir::{BodyRef, CBody, CBushing, CSpring};
+use crate::compile::ir::{BodyRef, CBody, CBushing, CJoint, CSpring};
 use crate::compile::load::Pending;
 use crate::error::Severity;
 
 impl Linker {
-    /// Warns about groups of free bodies that no chain of elements ties to the ground or to a
-    /// fixed body (they fall freely under gravity).
-    pub(super) fn connectivity(&mut self, bodies: &[CBody], bushings: &[CBushing], springs: &[CSpring]) {
+    /// Warns about groups of free bodies that no chain of elements or joints ties to the ground
+    /// or to a fixed body (they fall freely under gravity).
+    pub(super) fn connectivity(
+        &mut self,
+        bodies: &[CBody],
+        bushings: &[CBushing],
+        springs: &[CSpring],
+        joints: &[CJoint],
+    ) {
         let n = bodies.len();
         // Node n is the ground.
         let mut parent: Vec<usize> = (0..=n).collect();
@@ -27,7 +33,8 @@ impl Linker {
         let pairs = bushings
             .iter()
             .map(|b| (b.a, b.c))
-            .chain(springs.iter().map(|s| (s.a, s.b)));
+            .chain(springs.iter().map(|s| (s.a, s.b)))
+            .chain(joints.iter().map(|j| (j.parent, j.child)));
         for (a, b) in pairs {
             if let (Some(x), Some(y)) = (node(a), node(b)) {
                 let (rx, ry) = (root(&mut parent, x), root(&mut parent, y));

@@ -6,6 +6,7 @@ mod connectivity;
 mod elements;
 mod frames;
 mod io;
+mod joints;
 mod params;
 mod scopes;
 mod tags;
@@ -47,9 +48,10 @@ impl Compiler {
         l.scope_grounds();
         let frames = l.frames(&self.raw_frames);
         let (bushings, springs) = l.elements(&self.raw_elements);
+        let joints = l.joints(&self.raw_joints, &bodies);
         let inputs = l.inputs(&self.raw_inputs);
         let outputs = l.outputs(&self.raw_outputs);
-        l.connectivity(&bodies, &bushings, &springs);
+        l.connectivity(&bodies, &bushings, &springs, &joints);
         let displays = l.files.iter().map(|f| f.display.clone()).collect();
         self.files = std::mem::take(&mut l.files);
         self.diags = std::mem::take(&mut l.diags);
@@ -65,6 +67,7 @@ impl Compiler {
             frames,
             bushings,
             springs,
+            joints,
             inputs,
             outputs,
             axes,
