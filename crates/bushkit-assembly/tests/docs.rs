@@ -9,7 +9,7 @@ fn example() -> String {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/assembly-format.md");
     let page = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let section = page
-        .split("## 15. Minimal complete example")
+        .split("## 16. Minimal complete example")
         .nth(1)
         .unwrap_or_else(|| panic!("no example section in {path}"));
     let start = section
@@ -123,4 +123,72 @@ fn contract_example_parses() {
     assert_eq!(file.bodies.len(), 1);
     assert_eq!(file.elements.len(), 2);
     assert_eq!(file.includes[0].ground.as_deref(), Some("seat_pan"));
+}
+
+/// The `joints:` block of the page's joints section (§8).
+fn joints_block() -> String {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/assembly-format.md");
+    let page = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let section = page
+        .split("## 8. Joints")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no joints section in {path}"));
+    let start = section
+        .find("```ron\n")
+        .map(|i| i + 7)
+        .unwrap_or_else(|| panic!("no ron block"));
+    let len = section[start..]
+        .find("```")
+        .unwrap_or_else(|| panic!("unterminated block"));
+    section[start..start + len].to_owned()
+}
+
+#[test]
+fn joints_example_loads_with_the_values_the_page_gives() {
+    use bushkit_assembly::JointKind;
+    // The page's block in a file with its three bodies: the upper arm fixed, the base where the
+    // mount puts it, the forearm where the elbow at zero puts it: upper_arm · (0.25, 0, 0) with
+    // the 90° yaw.
+    let text = format!(
+        r#"Assembly(
+    name: "page arm",
+    gravity: (0, 0, -9.81),
+    parameters: {{ "elbow_max": 2 }},
+    bodies: [
+        Body(name: "base", mass: 5, inertia: Principal(moments: (0.1, 0.1, 0.1)), pose: (xyz: (0, 0, 0.1))),
+        Body(name: "upper_arm", mass: 2, inertia: Principal(moments: (0.02, 0.02, 0.01)), pose: (xyz: (0, 0, 0.5)), fixed: true),
+        Body(name: "forearm", mass: 1, inertia: Principal(moments: (0.01, 0.01, 0.005)), pose: (xyz: (0.25, 0, 0.5), rpy: (0, 0, "pi / 2"))),
+    ],
+{}
+)"#,
+        joints_block()
+    );
+    let a = Assembly::from_str(&text, "docs/assembly-format.md").unwrap_or_else(|e| panic!("{e}"));
+    let m = a.model();
+    let elbow = m.joint("elbow").unwrap_or_else(|| panic!("no elbow"));
+    assert_eq!(
+        elbow.kind,
+        JointKind::Revolute {
+            axis: [0.0, 0.0, 1.0],
+            limits: Some([-2.0, 2.0])
+        }
+    );
+    assert_eq!(elbow.damping, 0.1);
+    assert_eq!(elbow.spring.map(|s| (s.stiffness, s.reference)), Some((2.0, 0.3)));
+    assert_eq!(elbow.parent_from_joint.translation, [0.25, 0.0, 0.0]);
+    // Yaw π/2: (0, 0, sin π/4, cos π/4).
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let q = elbow.parent_from_joint.rotation;
+    assert!(
+        (q[2] - h).abs() < 2e-16 && (q[3] - h).abs() < 2e-16 && q[0] == 0.0 && q[1] == 0.0,
+        "{q:?}"
+    );
+    let c = elbow.child_from_joint;
+    assert!(
+        c.translation.iter().all(|x| x.abs() < 1e-15) && (c.rotation[3].abs() - 1.0).abs() < 1e-15,
+        "{c:?}"
+    );
+    let mount = m.joint("mount").unwrap_or_else(|| panic!("no mount"));
+    assert_eq!((mount.kind, mount.parent.as_str()), (JointKind::Fixed, "ground"));
+    assert_eq!(mount.child_from_joint.translation, [0.0; 3]);
 }
