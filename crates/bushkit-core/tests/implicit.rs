@@ -343,3 +343,116 @@ fn explicit_path_is_the_hand_written_loop_bit_for_bit() {
         }
     }
 }
+
+/// A rod pendulum (mass `m`, length `L`, centre of mass at mid-length, hanging along −y) on a
+/// rapier revolute joint about z at its top, its tip held to ground by a translational bushing of
+/// stiffness `k` (the loop closed by a bushing). Gravity on; released with angular rate `w0`.
+fn pendulum(k: f64, dt: f64, w0: f64) -> (World, RigidBodyHandle) {
+    use std::f64::consts::FRAC_PI_2;
+    let (m, l) = (1.0, 0.5);
+    let mut w = World::new(WorldOptions {
+        dt,
+        gravity: v(0.0, -9.81, 0.0),
+        integrator: Integrator::Implicit,
+        ..Default::default()
+    });
+    let g = w.ground();
+    let i_com = m * l * l / 12.0;
+    let rod = w
+        .insert_body(
+            "rod",
+            RigidBodyBuilder::dynamic()
+                .translation(v(0.0, -0.5 * l, 0.0))
+                .angvel(v(0.0, 0.0, w0))
+                .linvel(v(0.5 * l * w0, 0.0, 0.0))
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, m, v(i_com, 1e-4, i_com))),
+        )
+        .expect("rod");
+    // Joint frames: X along world z (the free axis of a revolute joint).
+    let hinge = Rotation::from_rotation_y(-FRAC_PI_2);
+    let mut joint: GenericJoint = RevoluteJointBuilder::new(Vector::X)
+        .contacts_enabled(false)
+        .into();
+    joint
+        .set_local_frame1(Pose::from_parts(Vector::ZERO, hinge))
+        .set_local_frame2(Pose::from_parts(v(0.0, 0.5 * l, 0.0), hinge));
+    w.physics.impulse_joints.insert(g, rod, joint, true);
+    let tip = BushingBuilder::new(Some(g), Some(rod))
+        .name("tip")
+        .frame_a(Pose::from_translation(v(0.0, -l, 0.0)))
+        .frame_c(Pose::from_translation(v(0.0, -0.5 * l, 0.0)))
+        .stiffness(diag6([k, k, k, 0.0, 0.0, 0.0]))
+        .build()
+        .expect("bushing");
+    w.bushings.insert(tip);
+    (w, rod)
+}
+
+/// The joint projection gives the tip its effective mass (I_pivot / L² = m/3): with a moderate
+/// bushing (ω·dt ≈ 0.55) the measured period of the rod's swing about the hinge equals the
+/// trapezoid's discrete period of ω² = (k·L² + m·g·L/2) / (m·L²/3), to 0.5 %. (Without the
+/// projection the tip would move with the whole mass m and the period would be √3 longer.)
+#[test]
+fn pendulum_closed_by_a_bushing_has_the_projected_effective_mass() {
+    let (m, l, k, dt) = (1.0, 0.5, 1.0e5, 1e-3);
+    let i_pivot = m * l * l / 3.0;
+    let omega = ((k * l * l + m * 9.81 * l / 2.0) / i_pivot).sqrt();
+    let discrete = std::f64::consts::TAU * dt / (2.0 * (omega * dt / 2.0).atan());
+    let (mut w, rod) = pendulum(k, dt, 0.01);
+    let mut prev = w.body(rod).expect("rod").angvel().z;
+    let mut crossings = Vec::new();
+    for n in 1..=2000 {
+        w.step().expect("implicit step");
+        let wz = w.body(rod).expect("rod").angvel().z;
+        if prev > 0.0 && wz <= 0.0 {
+            crossings.push((n as f64 - 1.0 + prev / (prev - wz)) * dt);
+        }
+        prev = wz;
+    }
+    assert!(
+        crossings.len() > 10,
+        "the rod should oscillate: {} crossings",
+        crossings.len()
+    );
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let err = (measured - discrete).abs() / discrete;
+    println!(
+        "pendulum: ω·dt = {:.3}, period {measured:.5e} s vs trapezoid {discrete:.5e} s ({:.3} %)",
+        omega * dt,
+        100.0 * err
+    );
+    assert!(err < 5e-3, "period {measured} vs {discrete}");
+}
+
+/// The same loop with a stiff bushing (ω·dt ≈ 24 at 1 ms, far beyond the explicit limit, which
+/// the explicit integrator refuses) runs 5 s stably with its total energy bounded: it never rises
+/// more than 1 % of the initial kinetic energy above the initial total.
+#[test]
+fn stiff_pendulum_loop_runs_five_seconds_at_one_millisecond() {
+    let (m, l, k, dt) = (1.0, 0.5, 2.0e8, 1e-3);
+    let omega = (k * l * l / (m * l * l / 3.0)).sqrt();
+    println!("stiff loop: ω·dt = {:.1}", omega * dt);
+    assert!(omega * dt > 20.0);
+    let (mut explicit, _) = pendulum(k, dt, 0.5);
+    explicit.set_integrator(Integrator::Explicit);
+    assert!(matches!(
+        explicit.step(),
+        Err(bushkit_core::CoreError::TimeStepTooLarge { .. })
+    ));
+    let (mut w, rod) = pendulum(k, dt, 0.5);
+    let e0 = w.energy();
+    let (total0, kinetic0) = (e0.total(), e0.kinetic);
+    let mut worst: f64 = 0.0;
+    for _ in 0..5000 {
+        w.step().expect("implicit step");
+        worst = worst.max(w.energy().total() - total0);
+    }
+    let rb = w.body(rod).expect("rod");
+    println!(
+        "stiff loop after 5 s: energy rise at most {:.3e} J (initial kinetic {kinetic0:.3e} J), \
+         tip speed {:.3e} m/s",
+        worst,
+        rb.linvel().length()
+    );
+    assert!(worst < 0.01 * kinetic0, "energy rose by {worst} J");
+}

@@ -50,6 +50,7 @@ use super::{SetsKey, World, diverged, name_of};
 use crate::element::ForceElement;
 use crate::element::{BodyState, Matrix12};
 use crate::error::CoreError;
+use crate::tree::JointTree;
 
 #[cfg(doc)]
 use super::Integrator;
@@ -143,6 +144,29 @@ enum Solver {
         /// Right-hand side and solution in band order.
         x: Vec<f64>,
     },
+    /// Joints: the reduced system over the tree's coordinates.
+    Reduced(Box<Reduced>),
+}
+
+/// The reduced system of a world with joints and its working memory.
+struct Reduced {
+    tree: JointTree,
+    /// `J`: body twists per coordinate rate (`6n × r`).
+    jacobian: DMatrix<f64>,
+    /// `J_a`: body twists per anchor twist (`6n × 6·n_anchors`).
+    anchor_jacobian: DMatrix<f64>,
+    /// Change of each anchor's twist over the step (`None`: no anchor moves).
+    anchor_dw: Option<DVector<f64>>,
+    /// `Jᵀ A J`, factored in place.
+    matrix: DMatrix<f64>,
+    /// `Jᵀ b`, then `Δy`.
+    rhs: DVector<f64>,
+    /// Row permutation of the LU factors.
+    pivots: Vec<usize>,
+    /// The nonzero columns of each body's rows of J (refreshed each step).
+    columns: Vec<Vec<usize>>,
+    /// Scratch: the columns of an element's two bodies.
+    element_columns: Vec<usize>,
 }
 
 /// The implicit integrator's structure and working memory (rebuilt when the model changes).
@@ -225,25 +249,35 @@ impl Implicit {
             }
             ends.push(pair);
         }
-        if let Some((_, j)) = w.physics.impulse_joints.iter().find(|(_, j)| {
-            [j.body1(), j.body2()]
-                .iter()
-                .any(|h| w.physics.bodies.get(*h).is_some_and(|rb| rb.is_dynamic()))
-        }) {
-            return Err(CoreError::InvalidOption(format!(
-                "the implicit integrator does not support impulse joints on dynamic bodies yet \
-                 (joint between '{}' and '{}')",
-                name_of(&w.registry.names, j.body1()),
-                name_of(&w.registry.names, j.body2())
-            )));
-        }
+        let tree = JointTree::from_world(w)?;
         let n = dynamic.len();
-        let (coord, bw) = band_order(w, &dynamic, &ends);
-        let m = coord.iter().flatten().flatten().count();
-        let solver = Solver::Band {
-            coord,
-            band: Band::new(m, bw),
-            x: vec![0.0; m],
+        let solver = if tree.has_joints() {
+            if tree.bodies() != dynamic.as_slice() {
+                return Err(CoreError::InvalidOption(
+                    "implicit step: the joint tree's bodies differ from the world's dynamic bodies".into(),
+                ));
+            }
+            let r = tree.n_coordinates();
+            let anchors = tree.anchors().len();
+            Solver::Reduced(Box::new(Reduced {
+                tree,
+                jacobian: DMatrix::zeros(6 * n, r),
+                anchor_jacobian: DMatrix::zeros(6 * n, 6 * anchors),
+                anchor_dw: None,
+                matrix: DMatrix::zeros(r, r),
+                rhs: DVector::zeros(r),
+                pivots: vec![0; r],
+                columns: vec![Vec::new(); n],
+                element_columns: Vec::new(),
+            }))
+        } else {
+            let (coord, bw) = band_order(w, &dynamic, &ends);
+            let m = coord.iter().flatten().flatten().count();
+            Solver::Band {
+                coord,
+                band: Band::new(m, bw),
+                x: vec![0.0; m],
+            }
         };
         Ok(Self {
             key: Self::key_of(w),
@@ -610,12 +644,12 @@ impl World {
             }
             imp.element_matrix[ei] = -(jv * h2) - jq * h4;
         }
-        self.solve_implicit(imp)?;
+        self.solve_implicit(imp, h)?;
         self.finish_implicit(imp, h)
     }
 
     /// Assemble and solve the step's linear system into `imp.dv`.
-    fn solve_implicit(&self, imp: &mut Implicit) -> Result<(), CoreError> {
+    fn solve_implicit(&self, imp: &mut Implicit, h: f64) -> Result<(), CoreError> {
         let singular = CoreError::SingularImplicitStep {
             time: self.time,
             bodies: imp.dynamic.len(),
@@ -668,6 +702,113 @@ impl World {
                     }
                 }
             }
+            Solver::Reduced(red) => {
+                let Reduced {
+                    tree,
+                    jacobian,
+                    anchor_jacobian,
+                    anchor_dw,
+                    matrix,
+                    rhs,
+                    pivots,
+                    columns,
+                    element_columns,
+                } = &mut **red;
+                let (t, states) = (self.time, &imp.states);
+                let state_of = |hb: RigidBodyHandle| -> BodyState {
+                    match tree.body_index(hb) {
+                        Some(i) => states[i],
+                        None => self.state(Some(hb)).unwrap_or(BodyState::WORLD),
+                    }
+                };
+                tree.jacobian_into(&state_of, jacobian);
+                // A prescribed anchor carries its components along: Δv = J·Δy + J_a·Δw_a with
+                // the anchors' known twist change Δw_a, so b ← b − A·J_a·Δw_a.
+                let prescribed = &self.registry.prescribed;
+                let moving = tree
+                    .anchors()
+                    .iter()
+                    .any(|a| prescribed.iter().any(|(p, _)| p == a));
+                *anchor_dw = None;
+                if moving {
+                    tree.anchor_jacobian_into(&state_of, anchor_jacobian);
+                    let mut dw = DVector::zeros(6 * tree.anchors().len());
+                    for (k, a) in tree.anchors().iter().enumerate() {
+                        if let Some((_, m)) = prescribed.iter().find(|(p, _)| p == a) {
+                            let (s0, s1) = (twist(&m(t)), twist(&m(t + h)));
+                            for q in 0..6 {
+                                dw[6 * k + q] = s1[q] - s0[q];
+                            }
+                        }
+                    }
+                    let u = &*anchor_jacobian * &dw;
+                    subtract_a_times(
+                        &mut imp.rhs,
+                        &imp.mass,
+                        &imp.ends,
+                        &imp.element_matrix,
+                        u.as_slice(),
+                    );
+                    *anchor_dw = Some(u);
+                }
+                for (i, cols) in columns.iter_mut().enumerate() {
+                    cols.clear();
+                    for c in 0..jacobian.ncols() {
+                        if (0..6).any(|a| jacobian[(6 * i + a, c)] != 0.0) {
+                            cols.push(c);
+                        }
+                    }
+                }
+                matrix.fill(0.0);
+                rhs.fill(0.0);
+                for (i, m) in imp.mass.iter().enumerate() {
+                    let cols = &columns[i];
+                    for &c in cols {
+                        let mut mj = [0.0; 6];
+                        for (a, x) in mj.iter_mut().enumerate() {
+                            *x = (0..6).map(|b| m[(a, b)] * jacobian[(6 * i + b, c)]).sum();
+                        }
+                        for &r in cols {
+                            matrix[(r, c)] += (0..6).map(|a| jacobian[(6 * i + a, r)] * mj[a]).sum::<f64>();
+                        }
+                        rhs[c] += (0..6)
+                            .map(|a| jacobian[(6 * i + a, c)] * imp.rhs[6 * i + a])
+                            .sum::<f64>();
+                    }
+                }
+                for (ei, ends) in imp.ends.iter().enumerate() {
+                    let mut bodies = [None; 2];
+                    for (k, end) in ends.iter().enumerate() {
+                        if let End::Dynamic(i) = *end {
+                            bodies[k] = Some(i);
+                        }
+                    }
+                    if bodies == [None, None] {
+                        continue;
+                    }
+                    element_columns.clear();
+                    for b in bodies.iter().flatten() {
+                        element_columns.extend_from_slice(&columns[*b]);
+                    }
+                    element_columns.sort_unstable();
+                    element_columns.dedup();
+                    add_reduced_pair(matrix, jacobian, &imp.element_matrix[ei], bodies, element_columns);
+                }
+                if !lu_factor(matrix, pivots) {
+                    return Err(singular);
+                }
+                lu_solve(matrix, pivots, rhs);
+                if !rhs.iter().all(|x| x.is_finite()) {
+                    return Err(singular);
+                }
+                for (i, cols) in columns.iter().enumerate() {
+                    for a in 0..6 {
+                        let row = 6 * i + a;
+                        let base = anchor_dw.as_ref().map_or(0.0, |u| u[row]);
+                        imp.dv[row] = base + cols.iter().map(|&c| jacobian[(row, c)] * rhs[c]).sum::<f64>();
+                    }
+                }
+            }
         }
         Ok(())
     }
@@ -715,5 +856,122 @@ impl World {
             });
         }
         self.check_finite()
+    }
+}
+
+/// `b ← b − A·u` over the body coordinates, with `A` = mass blocks + element matrices.
+fn subtract_a_times(
+    b: &mut [f64],
+    mass: &[Matrix6<f64>],
+    ends: &[[End; 2]],
+    elements: &[Matrix12],
+    u: &[f64],
+) {
+    for (i, m) in mass.iter().enumerate() {
+        for a in 0..6 {
+            b[6 * i + a] -= (0..6).map(|q| m[(a, q)] * u[6 * i + q]).sum::<f64>();
+        }
+    }
+    for (e, ends) in elements.iter().zip(ends) {
+        for r in 0..12 {
+            let End::Dynamic(i) = ends[r / 6] else { continue };
+            let mut s = 0.0;
+            for c in 0..12 {
+                if let End::Dynamic(j) = ends[c / 6] {
+                    s += e[(r, c)] * u[6 * j + c % 6];
+                }
+            }
+            b[6 * i + r % 6] -= s;
+        }
+    }
+}
+
+/// `matrix[cols, cols] += J_eᵀ · A_e · J_e` for an element between `bodies` (`None`: an end that
+/// is not a dynamic body); `cols` are the nonzero columns of both bodies' rows of `J`.
+fn add_reduced_pair(
+    matrix: &mut DMatrix<f64>,
+    j: &DMatrix<f64>,
+    a: &Matrix12,
+    bodies: [Option<usize>; 2],
+    cols: &[usize],
+) {
+    let row_of = |k: usize| bodies[k / 6].map(|b| 6 * b + k % 6);
+    for &c in cols {
+        let mut jc = [0.0; 12];
+        for (q, x) in jc.iter_mut().enumerate() {
+            if let Some(rq) = row_of(q) {
+                *x = j[(rq, c)];
+            }
+        }
+        let aj = a * nalgebra::SVector::<f64, 12>::from(jc);
+        for &r in cols {
+            let mut s = 0.0;
+            for q in 0..12 {
+                if let Some(rq) = row_of(q) {
+                    s += j[(rq, r)] * aj[q];
+                }
+            }
+            matrix[(r, c)] += s;
+        }
+    }
+}
+
+/// LU factorisation with partial pivoting in place (`P·A = L·U`, unit lower `L`); `false` if a
+/// pivot is zero or not finite.
+fn lu_factor(a: &mut DMatrix<f64>, piv: &mut [usize]) -> bool {
+    let n = a.nrows();
+    for k in 0..n {
+        let mut p = k;
+        let mut best = a[(k, k)].abs();
+        for i in k + 1..n {
+            let v = a[(i, k)].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if !(best > 0.0 && best.is_finite()) {
+            return false;
+        }
+        piv[k] = p;
+        if p != k {
+            a.swap_rows(k, p);
+        }
+        let pivot = a[(k, k)];
+        for i in k + 1..n {
+            a[(i, k)] /= pivot;
+        }
+        for j in k + 1..n {
+            let akj = a[(k, j)];
+            if akj == 0.0 {
+                continue;
+            }
+            for i in k + 1..n {
+                let l = a[(i, k)];
+                a[(i, j)] -= l * akj;
+            }
+        }
+    }
+    true
+}
+
+/// Solve with the factors of [`lu_factor`] in place.
+fn lu_solve(a: &DMatrix<f64>, piv: &[usize], b: &mut DVector<f64>) {
+    let n = a.nrows();
+    for k in 0..n {
+        b.swap_rows(k, piv[k]);
+    }
+    for j in 0..n {
+        let bj = b[j];
+        for i in j + 1..n {
+            b[i] -= a[(i, j)] * bj;
+        }
+    }
+    for j in (0..n).rev() {
+        b[j] /= a[(j, j)];
+        let bj = b[j];
+        for i in 0..j {
+            b[i] -= a[(i, j)] * bj;
+        }
     }
 }
