@@ -1,15 +1,15 @@
 //! The operating point and linear model, with the failures explained in terms of `--gravity`.
 
 use anyhow::{Result, anyhow};
-use bushkit_assembly::Assembly;
+use bushkit_assembly::Model;
 use bushkit_modal::{Analysis, AnalysisError, ModalError, analyze};
 
 use crate::cli::Gravity;
 
 /// Build, operating point (per `gravity`), linearize, modes and their descriptions: the
 /// pipeline of [`bushkit_modal::analyze`], which the calibration uses too.
-pub fn linear_analysis(asm: &Assembly, gravity: Gravity) -> Result<Analysis> {
-    analyze(asm.model(), gravity.is_on()).map_err(|e| explain(e, gravity))
+pub fn linear_analysis(model: &Model, gravity: Gravity) -> Result<Analysis> {
+    analyze(model, gravity.is_on()).map_err(|e| explain(e, gravity))
 }
 
 fn explain(e: AnalysisError, gravity: Gravity) -> anyhow::Error {

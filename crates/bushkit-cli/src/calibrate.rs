@@ -32,7 +32,8 @@ fn read_spec(path: &Path) -> Result<CalibrationSpec> {
 /// Runs the command.
 pub fn run(args: &CalibrateArgs) -> Result<()> {
     let spec = read_spec(&args.spec)?;
-    let mut asm = load(&args.model)?;
+    let mut loaded = load(&args.model)?;
+    let asm = loaded.assembly_mut("calibrate")?;
     println!(
         "calibrating {} parameter(s) against {} target(s) ({}, at most {} iterations)",
         spec.parameters.len(),
@@ -45,7 +46,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         spec.max_iterations
     );
     let start = Instant::now();
-    let report = calibrate(&mut asm, &spec).context("calibration failed")?;
+    let report = calibrate(asm, &spec).context("calibration failed")?;
     let secs = start.elapsed().as_secs_f64();
     print_report(&report, secs);
 

@@ -1,30 +1,44 @@
 //! `bushkit check FILE`: validate and summarise.
 
 use anyhow::Result;
-use bushkit_assembly::Assembly;
 
 use crate::cli::CheckArgs;
+use crate::load::{SourceFormat, load_file};
 
-/// Loads, resolves and builds the assembly; prints a summary, or returns every diagnostic.
+/// Loads, resolves and builds the model; prints a summary, or returns every diagnostic.
 pub fn run(args: &CheckArgs) -> Result<()> {
-    let asm = Assembly::from_file(&args.file)?;
+    let loaded = load_file(&args.file)?;
     // Building catches what only the core checks (it should accept any validated model).
-    asm.build()?;
-    let m = asm.model();
+    loaded.build()?;
+    let m = &loaded.model;
     let free = m.bodies.iter().filter(|b| !b.fixed).count();
     let fixed = m.bodies.len() - free;
     let g = m.gravity;
     println!("{}: OK", args.file.display());
     let row = |k: &str, v: String| println!("  {k:<12} {v}");
     row("assembly", m.name.clone());
+    if loaded.format != SourceFormat::Ron {
+        row("format", loaded.format.label().to_uppercase());
+    }
     row(
         "bodies",
         format!("{} ({free} free, {fixed} fixed)", m.bodies.len()),
     );
+    if !m.joints.is_empty() {
+        row("joints", joint_summary(m));
+    }
     row("bushings", m.bushings.len().to_string());
     row("springs", m.springs.len().to_string());
     row("total mass", format!("{:.3} kg (free bodies)", m.total_mass()));
-    row("gravity", format!("({}, {}, {}) m/s²", g[0], g[1], g[2]));
+    let gravity_note = match loaded.format {
+        SourceFormat::Ron => "",
+        // URDF and SDFormat files carry no gravity; the importer takes Drake's default.
+        _ => " (the file has none: Drake's default, -z)",
+    };
+    row(
+        "gravity",
+        format!("({}, {}, {}) m/s²{gravity_note}", g[0], g[1], g[2]),
+    );
     let inputs: Vec<String> = m
         .inputs
         .iter()
@@ -46,11 +60,25 @@ pub fn run(args: &CheckArgs) -> Result<()> {
         .collect();
     row("outputs", none_or(outputs.join(", ")));
     row("parameters", m.parameters.len().to_string());
-    row("warnings", asm.warnings().len().to_string());
-    for w in asm.warnings() {
+    row("warnings", loaded.warnings.len().to_string());
+    for w in &loaded.warnings {
         println!("{w}");
     }
     Ok(())
+}
+
+/// `139 (139 revolute, 2 fixed)`: the count and the count per kind, in order of appearance.
+fn joint_summary(m: &bushkit_assembly::Model) -> String {
+    let mut kinds: Vec<(&str, usize)> = Vec::new();
+    for j in &m.joints {
+        let label = j.kind.label();
+        match kinds.iter_mut().find(|(k, _)| *k == label) {
+            Some((_, n)) => *n += 1,
+            None => kinds.push((label, 1)),
+        }
+    }
+    let per: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    format!("{} ({})", m.joints.len(), per.join(", "))
 }
 
 fn none_or(s: String) -> String {

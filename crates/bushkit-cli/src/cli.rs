@@ -5,15 +5,17 @@ use std::path::PathBuf;
 use bushkit_modal::Axis;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-const ABOUT: &str =
-    "Rigid-body assemblies joined by six-component bushings: check, modes, sweeps, export, calibration";
+const ABOUT: &str = "Rigid-body assemblies joined by six-component bushings: check, modes, sweeps, export, \
+                     calibration, simulation";
 
 const LONG_ABOUT: &str = "\
 Rigid-body assemblies joined by six-component bushings (F = -K·δ - C·δ̇) and point springs, \
-simulated on rapier3d-f64 and described in RON files (*.assembly.ron, see docs/assembly-format.md).
+simulated on rapier3d-f64 and described in RON files (*.assembly.ron, see docs/assembly-format.md), \
+URDF with Drake's bushing tags (*.urdf) or SDFormat (*.sdf); another extension is an error.
 
-Every command reads one assembly file. `--set NAME=VALUE` changes a named parameter of the file \
-before anything is computed (repeat it for several). Units are SI everywhere: kg, m, s, N, N·m, \
+Every command reads one model file. `--set NAME=VALUE` changes a named parameter of a RON file \
+before anything is computed (repeat it for several); URDF and SDFormat files have no parameters. \
+URDF and SDFormat carry no gravity: bushkit takes Drake's default, (0, 0, -9.81) m/s². Units are SI everywhere: kg, m, s, N, N·m, \
 rad; frequencies in Hz, accelerations in m/s² (rad/s² for rotational channels), phases in \
 degrees.
 
@@ -29,6 +31,7 @@ Examples:
   bushkit sweep assets/spine.assembly.ron --preset paper --method both --plot out/tr.svg
   bushkit export assets/spine.assembly.ron --to json -o spine.json
   bushkit calibrate assets/spine.assembly.ron --spec assets/spine/calibration.ron --json report.json
+  bushkit simulate robot.urdf --duration 1 --dt 1e-3 --integrator implicit --csv run.csv
 
 Run `bushkit help COMMAND` for each command's details. Full guide: docs/cli.md.";
 
@@ -47,11 +50,11 @@ pub enum Command {
     /// Validate an assembly file and print a summary of what it describes.
     #[command(
         long_about = "\
-Validate an assembly file and print a summary of what it describes.
+Validate a model file (*.assembly.ron, *.urdf or *.sdf) and print a summary of what it describes.
 
 Loads the file and its includes, checks every name, expression and number, resolves the \
 parameters and builds the rapier world, then prints: the number of bodies (free and fixed), \
-bushings and springs, the total mass of the free bodies [kg], gravity [m/s²], the inputs (where \
+joints (when there are any), bushings and springs, the total mass of the free bodies [kg], gravity [m/s²], the inputs (where \
 base excitation enters) and outputs (where acceleration is measured), the number of parameters \
 and every warning with its file:line:col. On any error it prints all the problems found, each \
 as `file:line:col: error: message`, and exits with status 1.",
@@ -188,16 +191,146 @@ A minimal spec:
   )"
     )]
     Calibrate(CalibrateArgs),
+
+    /// Simulate from the file's pose: steps per second, energy balance, trajectories.
+    #[command(
+        long_about = "\
+Simulate the model in rapier from the pose in the file, every body at rest, for --duration \
+seconds of simulated time, in fixed steps of --dt seconds. There is no equilibrium solve first: \
+a posture that does not balance starts moving (`bushkit modes FILE --gravity on` finds the \
+static equilibrium).
+
+Gravity is on by default: the file's for a RON assembly; for URDF and SDFormat, which carry \
+none, Drake's default (0, 0, -9.81) m/s². `--gravity off` simulates without it. The gravity \
+used is printed.
+
+--integrator explicit (the default) is rapier's symplectic Euler with bushkit's element forces \
+applied explicitly; a --dt above the explicit stability estimate of the stiffest element is \
+refused, naming it (the default dt is then the largest 1, 2 or 5 × 10^k s within the estimate, \
+at most 1 ms). --integrator implicit integrates the elements' forces by the linearly implicit trapezoidal \
+rule (bushkit_core::world::Integrator::Implicit), stable at any dt (default 1 ms) and without numerical \
+damping; when the stiffest element mode's estimated period error (ω_max·dt)²/12 exceeds 1 % a \
+warning gives it, with the frequency up to which the run stays accurate to 1 %.
+
+The command prints the steps, the simulated time, the wall time and the steps per second of \
+the stepping, and the energy balance [J]: kinetic, gravitational potential (zero at the origin) \
+and elastic energy at the start and the end, the energy dissipated by the elements' dampers \
+(∫ Σ −f_damp·v dt, trapezoidal rule over the steps), and what is unaccounted for: \
+end + dissipated − start. That remainder is the integration error and whatever rapier's joints \
+and contacts do (joint springs and dampers of a URDF are elements and are counted).
+
+--csv F writes t [s] and, for every free body, its centre of mass in the world [m] and its \
+rotation vector [rad] (columns `<body>.x`, `<body>.y`, `<body>.z`, `<body>.rx`, `<body>.ry`, \
+`<body>.rz`), at the start and every --every N steps (default 1) or every --sample-dt seconds \
+(rounded to a whole number of steps). --json prints the summary as JSON instead of the text, \
+with the final state of every free body. A divergence (non-finite state, velocity cap) stops \
+the run with the body and the time.",
+        after_long_help = "\
+Examples:
+  bushkit simulate assets/spine.assembly.ron --duration 0.5 --json
+  bushkit simulate robot.urdf --duration 1 --dt 1e-3 --integrator implicit --csv run.csv --sample-dt 0.01
+  bushkit simulate arm.sdf --duration 2 --gravity off"
+    )]
+    Simulate(SimulateArgs),
+}
+
+/// Time integrator of the time-domain commands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorChoice {
+    /// rapier's symplectic Euler with explicit element forces; dt within the stability limit.
+    Explicit,
+    /// Implicit element forces: stable at any dt, accuracy warned about.
+    Implicit,
+}
+
+impl IntegratorChoice {
+    /// The core's integrator.
+    pub fn core(self) -> bushkit_core::world::Integrator {
+        match self {
+            Self::Explicit => bushkit_core::world::Integrator::Explicit,
+            Self::Implicit => bushkit_core::world::Integrator::Implicit,
+        }
+    }
+
+    /// `explicit` or `implicit`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Explicit => "explicit",
+            Self::Implicit => "implicit",
+        }
+    }
+}
+
+/// Integrator and time step of a time-domain command.
+#[derive(Debug, Args)]
+pub struct TimeArgs {
+    /// Time integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::Explicit)]
+    pub integrator: IntegratorChoice,
+
+    /// Time step [s], > 0 (default: see the command's help).
+    #[arg(long, value_name = "SECONDS")]
+    pub dt: Option<f64>,
+}
+
+impl TimeArgs {
+    /// `--dt`, checked to be finite and > 0.
+    ///
+    /// # Errors
+    /// A zero, negative or non-finite value.
+    pub fn dt(&self) -> anyhow::Result<Option<f64>> {
+        match self.dt {
+            Some(dt) if !(dt.is_finite() && dt > 0.0) => {
+                anyhow::bail!("--dt must be a finite number of seconds > 0, got {dt}")
+            }
+            dt => Ok(dt),
+        }
+    }
+}
+
+/// `bushkit simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+
+    /// Simulated time [s], > 0.
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: f64,
+
+    #[command(flatten)]
+    pub time: TimeArgs,
+
+    /// Gravity: `on` = the file's (URDF/SDF: (0, 0, -9.81) m/s²), `off` = none.
+    #[arg(long, value_enum, default_value_t = Gravity::On)]
+    pub gravity: Gravity,
+
+    /// Write the trajectories as CSV (t, then `<body>.x .y .z .rx .ry .rz` per free body).
+    #[arg(long, value_name = "OUT.csv")]
+    pub csv: Option<PathBuf>,
+
+    /// Write a CSV row every N steps [default: 1].
+    #[arg(long, value_name = "N", conflicts_with = "sample_dt")]
+    pub every: Option<usize>,
+
+    /// Write a CSV row every S seconds of simulated time (a whole number of steps).
+    #[arg(long, value_name = "SECONDS")]
+    pub sample_dt: Option<f64>,
+
+    /// Print the summary as JSON instead of the text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The assembly file and parameter changes every command takes.
 #[derive(Debug, Args)]
 pub struct ModelArgs {
-    /// Assembly file (*.assembly.ron).
+    /// Model file: *.assembly.ron, *.urdf or *.sdf.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
 
-    /// Set a parameter before anything is computed (repeatable), e.g. --set k_rot_scale=1.5.
+    /// Set a parameter of a RON file before anything is computed (repeatable), e.g.
+    /// --set k_rot_scale=1.5.
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_set)]
     pub set: Vec<(String, f64)>,
 }
@@ -205,7 +338,7 @@ pub struct ModelArgs {
 /// `bushkit check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Assembly file (*.assembly.ron).
+    /// Model file: *.assembly.ron, *.urdf or *.sdf.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
 }
@@ -353,6 +486,11 @@ pub struct SweepArgs {
     /// equilibrium under the file's gravity (time-domain runs then keep gravity on).
     #[arg(long, value_enum, default_value_t = Gravity::Off)]
     pub gravity: Gravity,
+
+    /// Integrator and time step of time-domain sweeps (default dt: half the modal critical
+    /// step, at least 200 steps per period).
+    #[command(flatten)]
+    pub time: TimeArgs,
 
     /// Print JSON instead of the table.
     #[arg(long)]

@@ -3,18 +3,24 @@
 use std::io::Write;
 
 use anyhow::{Context, Result};
+use bushkit_assembly::AssemblyFile;
 
 use crate::cli::{ExportArgs, Format};
 use crate::load::load;
 
 /// Runs the command.
 pub fn run(args: &ExportArgs) -> Result<()> {
-    let asm = load(&args.model)?;
-    let text = match args.to {
-        Format::Json => asm.model().to_json()?,
-        Format::Ron => asm.to_ron_string()?,
-        Format::Urdf => bushkit_urdf::export_urdf(asm.model()).context("cannot export to URDF")?,
-        Format::Sdf => bushkit_urdf::export_sdf(asm.model()).context("cannot export to SDFormat")?,
+    let loaded = load(&args.model)?;
+    let model = &loaded.model;
+    let text = match (args.to, &loaded.assembly) {
+        (Format::Json, _) => model.to_json()?,
+        (Format::Ron, Some(asm)) => asm.to_ron_string()?,
+        // A URDF or SDFormat model has no parameters or includes: the flat, numbers-only file.
+        (Format::Ron, None) => AssemblyFile::from_model(model)
+            .and_then(|f| f.to_ron_string())
+            .context("cannot export to RON")?,
+        (Format::Urdf, _) => bushkit_urdf::export_urdf(model).context("cannot export to URDF")?,
+        (Format::Sdf, _) => bushkit_urdf::export_sdf(model).context("cannot export to SDFormat")?,
     };
     match &args.out {
         Some(path) => {

@@ -1,7 +1,7 @@
-//! `bushkit`: check, analyse, sweep, export and calibrate assemblies of rigid bodies joined by
-//! six-component bushings, described in RON files (`docs/cli.md`).
+//! `bushkit`: check, analyse, sweep, export, calibrate and simulate assemblies of rigid bodies
+//! joined by six-component bushings, described in RON, URDF or SDFormat files (`docs/cli.md`).
 //!
-//! Every command reads one assembly file, applies `--set NAME=VALUE` parameter changes, and
+//! Every command reads one model file, applies `--set NAME=VALUE` parameter changes (RON), and
 //! reports in SI units. Errors are reported once, here, and end the process with exit code 1
 //! (usage errors: 2, from clap).
 
@@ -13,6 +13,7 @@ mod export;
 mod load;
 mod mode_plot;
 mod modes;
+mod simulate;
 mod sweep;
 mod table;
 
@@ -31,6 +32,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args),
         Command::Export(args) => export::run(args),
         Command::Calibrate(args) => calibrate::run(args),
+        Command::Simulate(args) => simulate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

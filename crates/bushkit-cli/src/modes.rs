@@ -56,8 +56,8 @@ impl From<&[f64; 6]> for EffMass {
 
 /// Runs the command.
 pub fn run(args: &ModesArgs) -> Result<()> {
-    let asm = load(&args.model)?;
-    let an = linear_analysis(&asm, args.gravity)?;
+    let loaded = load(&args.model)?;
+    let an = linear_analysis(&loaded.model, args.gravity)?;
     let all = &an.modes.modes;
     let count = if args.count == 0 {
         all.len()
@@ -79,7 +79,7 @@ pub fn run(args: &ModesArgs) -> Result<()> {
             serde_json::to_string_pretty(&json).context("cannot write JSON")?
         );
     } else {
-        let m = asm.model();
+        let m = &loaded.model;
         let op = match args.gravity {
             Gravity::Off => "posture as given, no gravity".to_owned(),
             Gravity::On => format!(
@@ -107,7 +107,7 @@ pub fn run(args: &ModesArgs) -> Result<()> {
     }
 
     if let Some(dir) = &args.plot {
-        let files = write_mode_plots(dir, asm.model(), &an, count)?;
+        let files = write_mode_plots(dir, &loaded.model, &an, count)?;
         eprintln!("wrote {} mode-shape plots to {}", files.len(), dir.display());
     }
     Ok(())

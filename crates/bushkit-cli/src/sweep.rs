@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use bushkit_assembly::Assembly;
 use bushkit_core::rapier::math::Vector;
 use bushkit_modal::Analysis;
 use bushkit_modal::Axis;
@@ -14,8 +13,8 @@ use bushkit_sweep::{LinearResponse, OutputPoint, TimeSweepSpec, parse_freqs, pea
 use serde::Serialize;
 
 use crate::analysis::linear_analysis;
-use crate::cli::{Method, Preset, SweepArgs};
-use crate::load::{input_body, load, output_site};
+use crate::cli::{IntegratorChoice, Method, Preset, SweepArgs};
+use crate::load::{Loaded, input_body, load, output_site};
 use crate::table::{Align, Table};
 
 const DEFAULT_FREQS: &str = "0.5:20:0.5";
@@ -64,6 +63,9 @@ struct Plan {
     channels: Vec<Axis>,
     freqs_hz: Vec<f64>,
     amplitude: f64,
+    /// `--dt` \[s\] (`None`: from the modal critical step).
+    dt: Option<f64>,
+    integrator: IntegratorChoice,
 }
 
 fn plan(args: &SweepArgs) -> Result<Plan> {
@@ -82,6 +84,13 @@ fn plan(args: &SweepArgs) -> Result<Plan> {
     if !(amplitude.is_finite() && amplitude > 0.0) {
         bail!("--amplitude must be a finite number > 0 [m/s² or rad/s²], got {amplitude}");
     }
+    let dt = args.time.dt()?;
+    let integrator = args.time.integrator;
+    if args.method == Method::Linear && (args.time.dt.is_some() || integrator != IntegratorChoice::Explicit) {
+        bail!(
+            "--dt and --integrator apply to time-domain sweeps (--method time or both), not to --method linear"
+        );
+    }
     if let Some(p) = preset {
         return Ok(Plan {
             input: p.input,
@@ -89,6 +98,8 @@ fn plan(args: &SweepArgs) -> Result<Plan> {
             channels: p.channels,
             freqs_hz,
             amplitude,
+            dt,
+            integrator,
         });
     }
     let (Some(input), Some(output), Some(channel)) = (&args.input, &args.output, args.channel) else {
@@ -100,17 +111,19 @@ fn plan(args: &SweepArgs) -> Result<Plan> {
         channels: vec![channel.axis()],
         freqs_hz,
         amplitude,
+        dt,
+        integrator,
     })
 }
 
 /// Runs the command.
 pub fn run(args: &SweepArgs) -> Result<()> {
     let plan = plan(args)?;
-    let asm = load(&args.model)?;
-    let an = linear_analysis(&asm, args.gravity)?;
+    let loaded = load(&args.model)?;
+    let an = linear_analysis(&loaded.model, args.gravity)?;
     let mut results = Vec::with_capacity(plan.channels.len());
     for &channel in &plan.channels {
-        let r = sweep_one(&asm, &an, &plan, channel, args.method)?;
+        let r = sweep_one(&loaded, &an, &plan, channel, args.method)?;
         if !args.json {
             print_result(&r, plan.channels.len() > 1);
         }
@@ -143,13 +156,13 @@ pub fn run(args: &SweepArgs) -> Result<()> {
 }
 
 fn sweep_one(
-    asm: &Assembly,
+    loaded: &Loaded,
     an: &Analysis,
     plan: &Plan,
     channel: Axis,
     method: Method,
 ) -> Result<SweepResult> {
-    let model = asm.model();
+    let model = &loaded.model;
     let input = input_body(model, &plan.input)?;
     let site = output_site(model, &plan.output)?;
     let lin_points = match method {
@@ -165,7 +178,7 @@ fn sweep_one(
                     site.body, plan.output
                 );
             }
-            let spec = TimeSweepSpec::new(
+            let mut spec = TimeSweepSpec::new(
                 &input,
                 channel,
                 &site.body,
@@ -173,7 +186,13 @@ fn sweep_one(
                 plan.amplitude,
                 plan.freqs_hz.clone(),
             );
-            let factory = || asm.build().map(|b| b.world);
+            spec.dt = plan.dt;
+            if plan.integrator == IntegratorChoice::Implicit {
+                bail!(
+                    "--integrator implicit: this build of bushkit-sweep has no implicit time-domain sweep yet"
+                );
+            }
+            let factory = || loaded.build().map(|b| b.world);
             let start = Instant::now();
             let points = time_sweep(&factory, &an.lin, &an.eq, &spec).with_context(|| {
                 format!(

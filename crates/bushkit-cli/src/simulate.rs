@@ -1,0 +1,451 @@
+//! `bushkit simulate FILE --duration T`: a run from the file's pose, its speed, its energy
+//! balance and its trajectories.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow, bail};
+use bushkit_core::rapier::dynamics::RigidBodyHandle;
+use bushkit_core::rapier::math::Vector;
+use bushkit_core::{CoreError, Energy, World, WorldOptions};
+use serde::Serialize;
+
+use crate::cli::{IntegratorChoice, SimulateArgs};
+use crate::load::{Loaded, SourceFormat, load};
+
+/// The default (and largest default) time step \[s\].
+const DEFAULT_DT: f64 = 1e-3;
+
+/// The energies at one instant \[J\].
+#[derive(Clone, Copy, Debug, Serialize)]
+struct EnergyJson {
+    kinetic: f64,
+    gravity: f64,
+    elastic: f64,
+    total: f64,
+}
+
+impl From<&Energy> for EnergyJson {
+    fn from(e: &Energy) -> Self {
+        Self {
+            kinetic: e.kinetic,
+            gravity: e.gravity,
+            elastic: e.elastic,
+            total: e.total(),
+        }
+    }
+}
+
+/// The energy balance of a run \[J\]: `final.total + dissipated_j − initial.total = unaccounted_j`.
+#[derive(Debug, Serialize)]
+struct Balance {
+    initial: EnergyJson,
+    #[serde(rename = "final")]
+    end: EnergyJson,
+    /// ∫ Σ −f_damp·v dt over the run (elements' dampers), ≥ 0.
+    dissipated_j: f64,
+    /// `final.total + dissipated_j − initial.total`: integration error, joints and contacts.
+    unaccounted_j: f64,
+    /// The energy exchanged: |Δkinetic| + |Δgravity| + |Δelastic| + dissipated.
+    exchanged_j: f64,
+}
+
+/// The final state of a free body.
+#[derive(Debug, Serialize)]
+struct BodyJson {
+    name: String,
+    /// Centre of mass, world \[m\].
+    com: [f64; 3],
+    /// Rotation vector of the body frame, world \[rad\] (|θ| ≤ π).
+    rotation: [f64; 3],
+    /// Velocity of the centre of mass \[m/s\].
+    linvel: [f64; 3],
+    /// Angular velocity \[rad/s\].
+    angvel: [f64; 3],
+}
+
+/// `--json`.
+#[derive(Debug, Serialize)]
+struct Summary {
+    file: String,
+    format: &'static str,
+    model: String,
+    integrator: &'static str,
+    dt_s: f64,
+    dt_default: bool,
+    gravity: [f64; 3],
+    duration_s: f64,
+    steps: usize,
+    simulated_time_s: f64,
+    wall_time_s: f64,
+    stepping_time_s: f64,
+    steps_per_second: f64,
+    energy: Balance,
+    bodies: Vec<BodyJson>,
+}
+
+/// Runs the command.
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        bail!(
+            "--duration must be a finite number of seconds > 0, got {}",
+            args.duration
+        );
+    }
+    let dt_arg = args.time.dt()?;
+    if args.every == Some(0) {
+        bail!("--every must be at least 1 step");
+    }
+    if let Some(s) = args.sample_dt
+        && !(s.is_finite() && s > 0.0)
+    {
+        bail!("--sample-dt must be a finite number of seconds > 0, got {s}");
+    }
+    let mut loaded = load(&args.model)?;
+    if !args.gravity.is_on() {
+        loaded.model.gravity = [0.0; 3];
+    }
+    let gravity = loaded.model.gravity;
+    let options = world_options(args.time.integrator)?;
+    let built = loaded.build_with(options)?;
+    let mut world = built.world;
+
+    let (dt, dt_default) = match dt_arg {
+        Some(dt) => (dt, false),
+        None => (default_dt(&world, args.time.integrator), true),
+    };
+    world.set_dt(dt);
+    check_step(&mut world, args.time.integrator, dt, dt_default)?;
+
+    let steps = step_count(args.duration, dt);
+    let every = match (args.every, args.sample_dt) {
+        (Some(n), _) => n,
+        (None, Some(s)) => {
+            let n = (s / dt).round();
+            if n < 1.0 {
+                bail!("--sample-dt {s} s is shorter than the time step {dt} s");
+            }
+            n as usize
+        }
+        (None, None) => 1,
+    };
+
+    let bodies: Vec<(String, RigidBodyHandle)> = loaded
+        .model
+        .bodies
+        .iter()
+        .filter(|b| !b.fixed)
+        .map(|b| {
+            built
+                .handles
+                .body(&b.name)
+                .map(|h| (b.name.clone(), h))
+                .ok_or_else(|| anyhow!("internal: body `{}` is not in the world", b.name))
+        })
+        .collect::<Result<_>>()?;
+
+    let mut csv = match &args.csv {
+        Some(path) => Some(Trajectory::create(path, &bodies)?),
+        None => None,
+    };
+    if let Some(c) = csv.as_mut() {
+        c.row(&world, &bodies)?;
+    }
+
+    let start = Instant::now();
+    let mut stepping = 0.0;
+    let initial = world.energy();
+    check_energy(&initial, &world)?;
+    let mut power = initial.dissipation_rate;
+    let mut dissipated = 0.0;
+    let mut last = initial;
+    for n in 1..=steps {
+        let t0 = Instant::now();
+        world
+            .step()
+            .map_err(|e| step_error(e, n, steps, dt, args.time.integrator))?;
+        stepping += t0.elapsed().as_secs_f64();
+        last = world.energy();
+        check_energy(&last, &world)?;
+        dissipated += 0.5 * dt * (power + last.dissipation_rate);
+        power = last.dissipation_rate;
+        if let Some(c) = csv.as_mut()
+            && (n % every == 0 || n == steps)
+        {
+            c.row(&world, &bodies)?;
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(c) = csv {
+        c.finish()?;
+    }
+
+    let exchanged = (last.kinetic - initial.kinetic).abs()
+        + (last.gravity - initial.gravity).abs()
+        + (last.elastic - initial.elastic).abs()
+        + dissipated;
+    let summary = Summary {
+        file: args.model.file.display().to_string(),
+        format: loaded.format.label(),
+        model: loaded.name().to_owned(),
+        integrator: args.time.integrator.label(),
+        dt_s: dt,
+        dt_default,
+        gravity,
+        duration_s: args.duration,
+        steps,
+        simulated_time_s: world.time(),
+        wall_time_s: wall,
+        stepping_time_s: stepping,
+        steps_per_second: steps as f64 / stepping.max(f64::MIN_POSITIVE),
+        energy: Balance {
+            initial: EnergyJson::from(&initial),
+            end: EnergyJson::from(&last),
+            dissipated_j: dissipated,
+            unaccounted_j: last.total() + dissipated - initial.total(),
+            exchanged_j: exchanged,
+        },
+        bodies: bodies
+            .iter()
+            .map(|(name, h)| body_json(&world, name, *h))
+            .collect(),
+    };
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).context("cannot write JSON")?
+        );
+    } else {
+        print_summary(&summary, &loaded);
+    }
+    if let Some(path) = &args.csv {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// The world options of an integrator (gravity comes from the model).
+fn world_options(integrator: IntegratorChoice) -> Result<WorldOptions> {
+    Ok(WorldOptions {
+        integrator: integrator.core(),
+        ..WorldOptions::default()
+    })
+}
+
+/// Explicit: the largest 1, 2 or 5 × 10^k s within the stability estimate, at most 1 ms.
+/// Implicit: 1 ms.
+fn default_dt(world: &World, integrator: IntegratorChoice) -> f64 {
+    match integrator {
+        IntegratorChoice::Implicit => DEFAULT_DT,
+        IntegratorChoice::Explicit => {
+            let limit = world.stability().critical_dt * world.options().stability_safety;
+            nice_below(limit).min(DEFAULT_DT)
+        }
+    }
+}
+
+/// The largest 1, 2 or 5 × 10^k not above `x` (`x` itself if it is not finite and positive).
+fn nice_below(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    let decade = 10f64.powf(x.log10().floor());
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&v| v <= x * (1.0 + 1e-12))
+        .unwrap_or(decade)
+}
+
+/// The explicit stability check before the run, in terms of the command's flags.
+fn check_step(world: &mut World, integrator: IntegratorChoice, dt: f64, dt_default: bool) -> Result<()> {
+    if integrator == IntegratorChoice::Implicit {
+        if let Some(w) = world.implicit_accuracy().warning() {
+            eprintln!("warning: {w}");
+        }
+        return Ok(());
+    }
+    match world.substeps() {
+        Ok(_) => Ok(()),
+        Err(CoreError::TimeStepTooLarge {
+            limit,
+            omega_max,
+            element,
+            body,
+            ..
+        }) => {
+            let how = if dt_default { "the default dt" } else { "--dt" };
+            bail!(
+                "{how} {dt:e} s exceeds the explicit stability limit {limit:.3e} s set by element `{element}` on \
+                 body `{body}` (ω_max ≈ {omega_max:.1} rad/s); use --dt {:e} or smaller, or --integrator implicit",
+                nice_below(limit)
+            )
+        }
+        Err(e) => Err(anyhow!(e).context(format!("{} integrator", integrator.label()))),
+    }
+}
+
+/// Steps covering `duration`: a whole number when `duration / dt` is one (to rounding), else the
+/// next one up.
+fn step_count(duration: f64, dt: f64) -> usize {
+    let n = duration / dt;
+    let r = n.round();
+    if (n - r).abs() <= 1e-9 * r.max(1.0) {
+        (r as usize).max(1)
+    } else {
+        n.ceil() as usize
+    }
+}
+
+fn step_error(e: CoreError, n: usize, steps: usize, dt: f64, integrator: IntegratorChoice) -> anyhow::Error {
+    let hint = match (&e, integrator) {
+        (CoreError::Diverged { .. }, IntegratorChoice::Explicit) => {
+            "; try a smaller --dt or --integrator implicit"
+        }
+        (CoreError::Diverged { .. }, IntegratorChoice::Implicit) => "; try a smaller --dt",
+        _ => "",
+    };
+    anyhow!(
+        "step {n} of {steps} (dt {dt:e} s, {} integrator): {e}{hint}",
+        integrator.label()
+    )
+}
+
+/// A non-finite energy (from finite states: an element's energy or power) stops the run.
+fn check_energy(e: &Energy, world: &World) -> Result<()> {
+    let parts = [
+        ("kinetic energy", e.kinetic),
+        ("gravitational energy", e.gravity),
+        ("elastic energy", e.elastic),
+        ("damping power", e.dissipation_rate),
+    ];
+    match parts.iter().find(|(_, v)| !v.is_finite()) {
+        Some((what, v)) => bail!(
+            "simulation diverged at t = {:.6} s: the {what} is {v}",
+            world.time()
+        ),
+        None => Ok(()),
+    }
+}
+
+fn com_and_rotation(world: &World, h: RigidBodyHandle) -> ([f64; 3], [f64; 3]) {
+    let Some(rb) = world.body(h) else {
+        return ([f64::NAN; 3], [f64::NAN; 3]);
+    };
+    let c = rb.center_of_mass();
+    let mut q = rb.position().rotation;
+    if q.w < 0.0 {
+        q = -q;
+    }
+    let r: Vector = q.to_scaled_axis();
+    ([c.x, c.y, c.z], [r.x, r.y, r.z])
+}
+
+fn body_json(world: &World, name: &str, h: RigidBodyHandle) -> BodyJson {
+    let (com, rotation) = com_and_rotation(world, h);
+    let (v, w) = world.body(h).map_or(([f64::NAN; 3], [f64::NAN; 3]), |rb| {
+        let (v, w) = (rb.linvel(), rb.angvel());
+        ([v.x, v.y, v.z], [w.x, w.y, w.z])
+    });
+    BodyJson {
+        name: name.to_owned(),
+        com,
+        rotation,
+        linvel: v,
+        angvel: w,
+    }
+}
+
+/// The `--csv` file.
+struct Trajectory {
+    writer: csv::Writer<std::fs::File>,
+    path: String,
+}
+
+impl Trajectory {
+    fn create(path: &Path, bodies: &[(String, RigidBodyHandle)]) -> Result<Self> {
+        let shown = path.display().to_string();
+        let mut writer = csv::Writer::from_path(path).with_context(|| format!("cannot write {shown}"))?;
+        let mut header = vec!["t".to_owned()];
+        for (name, _) in bodies {
+            for c in ["x", "y", "z", "rx", "ry", "rz"] {
+                header.push(format!("{name}.{c}"));
+            }
+        }
+        writer
+            .write_record(&header)
+            .with_context(|| format!("cannot write {shown}"))?;
+        Ok(Self { writer, path: shown })
+    }
+
+    fn row(&mut self, world: &World, bodies: &[(String, RigidBodyHandle)]) -> Result<()> {
+        let mut row = Vec::with_capacity(1 + 6 * bodies.len());
+        row.push(world.time().to_string());
+        for (_, h) in bodies {
+            let (c, r) = com_and_rotation(world, *h);
+            row.extend(c.iter().chain(&r).map(ToString::to_string));
+        }
+        self.writer
+            .write_record(&row)
+            .with_context(|| format!("cannot write {}", self.path))
+    }
+
+    fn finish(mut self) -> Result<()> {
+        self.writer
+            .flush()
+            .with_context(|| format!("cannot write {}", self.path))
+    }
+}
+
+fn print_summary(s: &Summary, loaded: &Loaded) {
+    let g = s.gravity;
+    let gravity_note = match (loaded.format, g == [0.0; 3]) {
+        (_, true) => String::new(),
+        (SourceFormat::Ron, false) => " (the file's)".to_owned(),
+        (f, false) => format!(
+            " ({} files carry none: Drake's default, -z)",
+            f.label().to_uppercase()
+        ),
+    };
+    println!(
+        "{}: {} s from the file's pose at rest, {} integrator, dt {:e} s{}",
+        s.model,
+        s.duration_s,
+        s.integrator,
+        s.dt_s,
+        if s.dt_default { " (default)" } else { "" }
+    );
+    println!(
+        "  gravity          ({}, {}, {}) m/s²{gravity_note}",
+        g[0], g[1], g[2]
+    );
+    println!("  steps            {}", s.steps);
+    println!("  simulated time   {:.6} s", s.simulated_time_s);
+    println!(
+        "  wall time        {:.3} s (stepping {:.3} s)",
+        s.wall_time_s, s.stepping_time_s
+    );
+    println!("  steps per second {:.0}", s.steps_per_second);
+    println!();
+    let e = &s.energy;
+    println!("energy [J]                     start           end        change");
+    let row = |what: &str, a: f64, b: f64| println!("  {what:<24} {a:>13.6} {b:>13.6} {:>13.6}", b - a);
+    row("kinetic", e.initial.kinetic, e.end.kinetic);
+    row("gravity potential", e.initial.gravity, e.end.gravity);
+    row("elastic", e.initial.elastic, e.end.elastic);
+    row("total", e.initial.total, e.end.total);
+    println!("  {:<52} {:>13.6}", "dissipated by the dampers", e.dissipated_j);
+    let share = if e.exchanged_j > 0.0 {
+        format!(
+            "; {:.3} % of the {:.6} J exchanged",
+            100.0 * e.unaccounted_j / e.exchanged_j,
+            e.exchanged_j
+        )
+    } else {
+        String::new()
+    };
+    println!(
+        "  {:<52} {:>13.6}   (end + dissipated - start{share})",
+        "unaccounted", e.unaccounted_j
+    );
+}
