@@ -175,7 +175,7 @@ pub(super) fn build(
             (Some(&u), Some(&v)) => {
                 let (ru, rv) = (sets.find(u), sets.find(v));
                 if ru == rv {
-                    let mut joints: Vec<String> = forest_path(&adj, u, v)
+                    let mut joints: Vec<String> = forest_path(&adj, v, u)
                         .into_iter()
                         .map(|p| {
                             let p = &edges[p];

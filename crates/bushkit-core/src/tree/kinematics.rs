@@ -192,7 +192,7 @@ struct Column {
 
 /// Sums over a column's moved bodies of the wrenches `(f_b, τ_b)` and of their moments about the
 /// column's point `p` (`r_b = c_b − p`).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 struct Sums {
     force: Vector,
     torque: Vector,
@@ -202,6 +202,17 @@ struct Sums {
     outer: DMat3,
     /// `Σ r_b · f_b` (the trace of `outer`).
     trace: f64,
+}
+
+impl Sums {
+    // Not `Default`: glam's `DMat3::default()` is the identity.
+    const ZERO: Sums = Sums {
+        force: Vector::ZERO,
+        torque: Vector::ZERO,
+        moment: Vector::ZERO,
+        outer: DMat3::ZERO,
+        trace: 0.0,
+    };
 }
 
 impl JointTree {
@@ -285,7 +296,7 @@ pub(super) fn jacobian_derivative(
             sums.push(sums[k - 1]);
             continue;
         }
-        let mut acc = Sums::default();
+        let mut acc = Sums::ZERO;
         let p = col.twist.p;
         tree.for_moved(col.moved, |b| {
             let (f, tau) = wrench(w, b);

@@ -83,9 +83,15 @@
 //! along the motion each coordinate generates, which is exactly the motion of
 //! [`JointTree::advance`] to first order. Ball, root and anchor rotations are rotations about a
 //! world point with world-fixed axes; a revolute axis and a prismatic axis turn with their parent.
-//! The result is not symmetric in general (it depends on the chart); its antisymmetric part is
-//! proportional to the generalized force and vanishes at an equilibrium, which is why the caller
-//! symmetrises.
+//!
+//! With `Q = Jᵀ·w` the generalized force and `K = −∂w/∂q` the body-level stiffness (element
+//! Jacobians in the tangent coordinates), the stiffness in joint coordinates is
+//! `−∂Q/∂θ = Jᵀ·K·J − H`. Neither term is symmetric alone in general: `H` depends on the chart (the
+//! order in which the coordinates' motions are composed) and, where torques act, carries the same
+//! torque terms as the asymmetric part of `K`. For the wrenches of a potential the combination
+//! differs from the potential's (symmetric) Hessian only by terms proportional to `Q`, which vanish
+//! at an equilibrium; the caller symmetrises. For forces at the centres of mass without torques
+//! (gravity), `H` itself is symmetric at `Q = 0` (tested).
 //!
 //! # Limitations
 //!
@@ -395,7 +401,8 @@ impl JointTree {
     /// `∂/∂z_k` is the derivative along the motion coordinate `k` generates (that of
     /// [`JointTree::advance`]); root, anchor and ball rotations are rotations about a world point
     /// with world-fixed axes. The chart differs from any other only by terms proportional to the
-    /// generalized force, which vanish at an equilibrium; the caller symmetrises. Cost: the sums
+    /// generalized force, which vanish at an equilibrium; the caller symmetrises (see the module
+    /// docs for how `H` enters the stiffness). Cost: the sums
     /// over each column's subtree (as for the Jacobian) plus `O((n + 6·n_anchors)²)`.
     ///
     /// A `w` of the wrong length is read as zero past its end.
