@@ -102,6 +102,7 @@ impl Model {
     /// If the core rejects a body or an element, located at its definition; a spring or damping
     /// on a fixed or ball joint, naming the joint.
     pub fn build_with(&self, options: WorldOptions) -> Result<Built, ModelError> {
+        self.validate_joints()?;
         let mut world = World::new(WorldOptions {
             gravity: DVec3::from_array(self.gravity),
             ..options

@@ -35,6 +35,17 @@ pub enum ModelError {
         /// `" (did you mean `x`?)"` or empty.
         hint: String,
     },
+    /// A joint is wrong on its own or in the joint graph: a zero axis, lower > upper, a spring
+    /// on a joint without a coordinate, a loop, a body that is the child of two joints.
+    #[error("{location}: joint `{joint}`: {message}")]
+    Joint {
+        /// Where the joint is defined (`file:line:col`).
+        location: String,
+        /// The joint's name.
+        joint: String,
+        /// What is wrong, and what to do about it.
+        message: String,
+    },
     /// A handle of the name maps is not in the world.
     #[error("world: {what} `{name}` is not in the world")]
     NotInWorld {

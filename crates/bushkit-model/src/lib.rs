@@ -28,6 +28,7 @@ mod joint;
 mod model;
 pub mod names;
 mod pose;
+mod validate;
 
 pub use build::{Built, Handles};
 pub use error::ModelError;

@@ -64,6 +64,10 @@ pub enum UrdfError {
         /// What cannot be represented.
         message: String,
     },
+    /// The imported joints are wrong ([`bushkit_model::Model::validate_joints`]): the message
+    /// names the joint and its `file:line:col`.
+    #[error("{0}")]
+    Joints(ModelError),
     /// The model or the core rejected the model while building the world.
     #[error("building the world: {0}")]
     Build(#[from] ModelError),

@@ -63,7 +63,7 @@ fn diagonal(b: &ModelBushing, what: &str, m: &[[f64; 6]; 6]) -> Result<[f64; 6],
     Ok(std::array::from_fn(|i| m[i][i]))
 }
 
-fn plan(model: &Model) -> Result<Plan<'_>, UrdfError> {
+fn plan(model: &Model, sdf: bool) -> Result<Plan<'_>, UrdfError> {
     let mut names: HashSet<String> = HashSet::new();
     for b in &model.bodies {
         if b.name == "world" || b.name == "ground" || b.name.is_empty() {
@@ -137,7 +137,7 @@ fn plan(model: &Model) -> Result<Plan<'_>, UrdfError> {
             }
         }
     }
-    let parent_joint = joint_tree(model)?;
+    let parent_joint = joint_tree(model, sdf)?;
     let uses_ground = model
         .bushings
         .iter()
@@ -154,9 +154,10 @@ fn plan(model: &Model) -> Result<Plan<'_>, UrdfError> {
     })
 }
 
-/// Checks the joints against what both formats hold (a tree of joints whose child frame is the
-/// child body's frame, the child posed at the joint's zero) and maps each child body to its joint.
-fn joint_tree(model: &Model) -> Result<std::collections::HashMap<&str, &ModelJoint>, UrdfError> {
+/// Checks the joints against what the format holds (a tree of joints, the child posed at the
+/// joint's zero; in URDF the joint frame is the child body's frame, SDFormat writes it as the
+/// joint's `<pose>`) and maps each child body to its joint.
+fn joint_tree(model: &Model, sdf: bool) -> Result<std::collections::HashMap<&str, &ModelJoint>, UrdfError> {
     let mut parent_joint = std::collections::HashMap::new();
     let err = |j: &ModelJoint, m: String| export_err("joint", &j.name, m);
     for j in &model.joints {
@@ -182,13 +183,14 @@ fn joint_tree(model: &Model) -> Result<std::collections::HashMap<&str, &ModelJoi
             ));
         }
         let child_from_joint = j.child_from_joint.to_pose();
-        if child_from_joint.translation.length() > 1e-12
-            || rotation_gap(child_from_joint.rotation, ModelPose::IDENTITY.to_pose().rotation) > 1e-12
+        if !sdf
+            && (child_from_joint.translation.length() > 1e-12
+                || rotation_gap(child_from_joint.rotation, ModelPose::IDENTITY.to_pose().rotation) > 1e-12)
         {
             return Err(err(
                 j,
-                "the joint frame is not the child body's frame (a link merged into the body); \
-                 export from the original file instead"
+                "the joint frame is not the child body's frame (a link merged into the body, or an \
+                 SDFormat joint <pose>); URDF cannot hold it: export as SDFormat"
                     .into(),
             ));
         }
@@ -212,7 +214,7 @@ fn joint_tree(model: &Model) -> Result<std::collections::HashMap<&str, &ModelJoi
                 .body(&j.parent)
                 .map_or(ModelPose::IDENTITY.to_pose(), |p| p.assembly_from_body.to_pose())
         };
-        let expected = world_from_parent * j.parent_from_joint.to_pose();
+        let expected = world_from_parent * j.parent_from_joint.to_pose() * child_from_joint.inverse();
         let actual = child.assembly_from_body.to_pose();
         if (expected.translation - actual.translation).length() > 1e-9
             || rotation_gap(expected.rotation, actual.rotation) > 1e-9
@@ -319,6 +321,11 @@ fn sdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
         xml_escape(&j.parent),
         xml_escape(&j.child)
     );
+    let c = j.child_from_joint.to_pose();
+    if c.translation.length() > 0.0 || c.rotation != rapier3d_f64::glamx::glam::DQuat::IDENTITY {
+        // The joint frame relative to the child link (SDFormat's default for a joint pose).
+        let _ = writeln!(out, "      {}", sdf_pose(&j.child_from_joint));
+    }
     let (axis, limits) = joint_axis_limits(j);
     if let Some(a) = axis {
         let _ = writeln!(out, "      <axis>\n        <xyz>{}</xyz>", num3(a));
@@ -544,7 +551,7 @@ fn spring_tags(s: &ModelSpring) -> Vec<DrakeTag> {
 /// joint, a joint spring, a joint frame that is not the child's frame, a loop, one-sided limits,
 /// a child away from the joint's zero).
 pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
-    let plan = plan(model)?;
+    let plan = plan(model, false)?;
     let mut out = String::new();
     header(model, &mut out, "URDF");
     let _ = writeln!(
@@ -647,12 +654,14 @@ pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
 /// to `world`; bushing frames are `<frame attached_to=...>` with their `<pose>` relative to the
 /// link; elements on the ground use a `ground` link welded to `world`. Bushings and springs use
 /// Drake's SDFormat syntax (values as element text). Joints are `<joint>`s with their axis
-/// (in the joint frame, which is the child link's), limits, damping and spring.
+/// (in the joint frame), limits, damping and spring; the joint frame is the joint's `<pose>`
+/// relative to the child link when it is not the child's frame.
 ///
 /// # Errors
-/// As [`export_urdf`], except that ball joints and joint springs are written.
+/// As [`export_urdf`], except that ball joints, joint springs and joint frames away from the
+/// child body's frame are written.
 pub fn export_sdf(model: &Model) -> Result<String, UrdfError> {
-    let plan = plan(model)?;
+    let plan = plan(model, true)?;
     let mut out = String::new();
     header(model, &mut out, "SDFormat");
     let _ = writeln!(out, "<sdf version=\"1.9\" xmlns:drake=\"{DRAKE_NS}\">");

@@ -61,8 +61,13 @@ pub fn import_urdf_file(path: impl AsRef<Path>) -> Result<Imported, UrdfError> {
 /// Malformed XML, urdf-rs's errors, bad numbers, unknown names, duplicate names, joint loops,
 /// massless links that nothing holds: each with the element and its name.
 pub fn import_urdf_str(text: &str, origin: &str) -> Result<Imported, UrdfError> {
+    let patched = xml::declare_drake(text, origin);
+    let text = patched.as_ref().map_or(text, |(t, _)| t.as_str());
     let doc = xml::parse(text, origin)?;
     let mut cx = Ctx::new(origin, &doc);
+    if let Some((_, w)) = &patched {
+        cx.warnings.push(w.clone());
+    }
     let root = doc.root_element();
     if !is_urdf(root, "robot") {
         return Err(cx.invalid(Some(root), &tag(root), "", "the root element must be <robot>"));
@@ -93,6 +98,7 @@ pub fn import_urdf_str(text: &str, origin: &str) -> Result<Imported, UrdfError> 
         joints,
         axes: None,
     };
+    model.validate_joints().map_err(UrdfError::Joints)?;
     Ok(Imported {
         model,
         colliders,
@@ -119,8 +125,10 @@ struct Tree<'r, 'a, 'i> {
     world_from_link: HashMap<String, DPose3>,
     /// `"ground"` or the name of the body (a link with mass) each link belongs to.
     body_of: HashMap<String, String>,
-    /// Bodies welded to the world (fixed joint to a ground link).
+    /// Bodies welded to the world (fixed joint to a ground link), and massless roots.
     fixed_bodies: HashSet<String>,
+    /// Whether the file declares `<link name="world"/>` (Drake and bushkit accept it undeclared).
+    declared_world: bool,
 }
 
 impl LinkPlacement for Tree<'_, '_, '_> {
@@ -188,6 +196,9 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
                 ));
             }
         }
+        // `world` is Drake's world body whether or not the file declares it.
+        let declared_world = names.contains("world");
+        names.insert("world".to_owned());
         let mut inertials = HashMap::new();
         for l in &robot.links {
             if let Some(i) = inertial(cx, l, nodes.get(&l.name).copied())? {
@@ -195,6 +206,26 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
             }
         }
 
+        let ends: Vec<(&str, &str)> = robot
+            .joints
+            .iter()
+            .map(|j| (j.parent.link.as_str(), j.child.link.as_str()))
+            .collect();
+        if let Some((k, path)) = crate::graph::first_loop(&ends) {
+            let names: Vec<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
+            let through_world = path.iter().chain(std::iter::once(&k)).any(|i| {
+                let (p, c) = ends[*i];
+                p == "world" || c == "world"
+            });
+            let j = &robot.joints[k];
+            return Err(UrdfError::Joints(bushkit_model::ModelError::Joint {
+                location: joint_nodes
+                    .get(&j.name)
+                    .map_or_else(|| cx.origin.to_owned(), |n| cx.source(*n)),
+                joint: j.name.clone(),
+                message: crate::graph::loop_message(&names, k, &path, through_world),
+            }));
+        }
         let mut joint_names = HashSet::new();
         let mut parent_joint: HashMap<String, &'r urdf_rs::Joint> = HashMap::new();
         for j in &robot.joints {
@@ -247,6 +278,9 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
             .filter(|l| !parent_joint.contains_key(&l.name))
             .map(|l| l.name.as_str())
             .collect();
+        if !declared_world {
+            stack.push("world");
+        }
         for r in &stack {
             world_from_link.insert((*r).to_owned(), DPose3::IDENTITY);
         }
@@ -281,6 +315,7 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
             world_from_link,
             body_of: HashMap::new(),
             fixed_bodies: HashSet::new(),
+            declared_world,
         };
         tree.assign_bodies(cx, robot)?;
         Ok(tree)
@@ -296,7 +331,7 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
             let node = self.link_node("ground");
             match self.parent_joint.get("ground") {
                 None => {
-                    if self.names.contains("world") {
+                    if self.declared_world {
                         cx.warn_here(
                             "link `ground` is not welded to `world`; bushkit treats it as the ground anyway \
                              (Drake would make it a free body)",
@@ -336,6 +371,80 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
             }
         }
         // Massless links: frames of whatever they are welded to, parent side first.
+        self.merge_massless(robot);
+        // A massless root that nothing with mass is welded to: the fixed base, as ROS tools
+        // take it (Drake leaves it free until it is welded).
+        let roots: Vec<String> = robot
+            .links
+            .iter()
+            .filter(|l| !self.body_of.contains_key(&l.name) && !self.parent_joint.contains_key(&l.name))
+            .map(|l| l.name.clone())
+            .collect();
+        for r in &roots {
+            let message = format!(
+                "link `{r}` has no mass and no parent joint: bushkit takes it as the fixed base (mass 0), \
+                 as ROS tools do; Drake leaves it a free body until it is welded (e.g. with \
+                 plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(\"{r}\")))"
+            );
+            match self.link_node(r) {
+                Some(n) => cx.warn(n, message),
+                None => cx.warn_here(message),
+            }
+            self.inertials.insert(
+                r.clone(),
+                Inertial {
+                    mass: 0.0,
+                    com: [0.0; 3],
+                    inertia: [[0.0; 3]; 3],
+                },
+            );
+            self.body_of.insert(r.clone(), r.clone());
+            self.fixed_bodies.insert(r.clone());
+        }
+        if !roots.is_empty() {
+            self.merge_massless(robot);
+        }
+        if let Some(l) = robot.links.iter().find(|l| !self.body_of.contains_key(&l.name)) {
+            let holder = self
+                .parent_joint
+                .get(&l.name)
+                .map(|j| {
+                    let kind = format!("{:?}", j.joint_type).to_lowercase();
+                    format!(" (it hangs on the {kind} joint `{}`)", j.name)
+                })
+                .unwrap_or_default();
+            return Err(cx.invalid(
+                self.link_node(&l.name),
+                "link",
+                &l.name,
+                format!(
+                    "the link has no mass (no <inertial>, or mass 0){holder} and is not welded by fixed \
+                     joints to a link that has mass, to `world` or to a massless root: bushkit's joints \
+                     connect bodies with mass, and a massless link that moves has no inertia to move \
+                     (Drake rejects it too); give it an <inertial> or weld it to a body"
+                ),
+            ));
+        }
+        // Bodies welded to a ground link are fixed bodies.
+        for l in &robot.links {
+            if !self.inertials.contains_key(&l.name) {
+                continue;
+            }
+            if let Some(j) = self.parent_joint.get(&l.name)
+                && j.joint_type == JointType::Fixed
+                && self.body_of.get(&j.parent.link).map(String::as_str) == Some("ground")
+            {
+                self.fixed_bodies.insert(l.name.clone());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Tree<'_, '_, '_> {
+    /// Massless links become frames of whatever they are welded to (parent side first), until
+    /// nothing changes.
+    fn merge_massless(&mut self, robot: &urdf_rs::Robot) {
         loop {
             let mut changed = false;
             for j in robot.joints.iter().filter(|j| j.joint_type == JointType::Fixed) {
@@ -359,28 +468,6 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
                 break;
             }
         }
-        if let Some(l) = robot.links.iter().find(|l| !self.body_of.contains_key(&l.name)) {
-            return Err(cx.invalid(
-                self.link_node(&l.name),
-                "link",
-                &l.name,
-                "the link has no mass (no <inertial>, or mass 0) and is not welded by a fixed joint to \
-                 a link that has one or to `world`",
-            ));
-        }
-        // Bodies welded to a ground link are fixed bodies.
-        for l in &robot.links {
-            if !self.inertials.contains_key(&l.name) {
-                continue;
-            }
-            if let Some(j) = self.parent_joint.get(&l.name)
-                && j.joint_type == JointType::Fixed
-                && self.body_of.get(&j.parent.link).map(String::as_str) == Some("ground")
-            {
-                self.fixed_bodies.insert(l.name.clone());
-            }
-        }
-        Ok(())
     }
 }
 
@@ -543,16 +630,25 @@ fn scan_joint(cx: &mut Ctx<'_, '_>, n: Node<'_, '_>) {
         name,
     );
     for d in n.children().filter(|c| is_urdf(*c, "dynamics")) {
-        let nonzero = ["damping", "friction"]
-            .iter()
-            .any(|a| d.attribute(*a).and_then(scalar).is_some_and(|x| x != 0.0));
-        if nonzero {
+        if d.attribute("friction").and_then(scalar).is_some_and(|x| x != 0.0) {
             cx.warn(
                 d,
                 format!(
-                    "<dynamics> of joint `{name}` is ignored (bushkit joints have no damping or friction)"
+                    "<dynamics friction> of joint `{name}` is not modelled (bushkit and Drake have no joint \
+                     friction); its damping is read"
                 ),
             );
+        }
+        for a in d.attributes() {
+            if !matches!(a.name(), "damping" | "friction") {
+                cx.warn(
+                    d,
+                    format!(
+                        "<dynamics {}> of joint `{name}` is not supported and is ignored",
+                        a.name()
+                    ),
+                );
+            }
         }
     }
     if n.attribute("type") == Some("planar") {
@@ -593,7 +689,7 @@ fn geometry(g: &urdf_rs::Geometry) -> Result<Geometry, String> {
 
 /// The model's own shape for a geometry in the body frame, when it holds it exactly (boxes and
 /// spheres centred on the body axes, cylinders and capsules along the body y axis).
-fn model_shape(body_from_shape: &DPose3, g: &Geometry) -> Option<ModelShape> {
+pub(crate) fn model_shape(body_from_shape: &DPose3, g: &Geometry) -> Option<ModelShape> {
     const TOL: f64 = 1e-12;
     let centred = body_from_shape.translation.length() <= TOL;
     let aligned = body_from_shape
@@ -727,6 +823,52 @@ fn limit_attr(
     }
 }
 
+/// `<dynamics damping>` of a revolute, continuous or prismatic joint (N·m·s/rad or N·s/m, as
+/// Drake reads it); on a fixed joint a nonzero value is a warning (Drake ignores it too); on a
+/// ball joint it is kept, and rejected by the joint validation (bushkit has no ball damper).
+fn joint_damping(
+    cx: &mut Ctx<'_, '_>,
+    node: Option<Node<'_, '_>>,
+    joint: &str,
+    kind: &JointKind,
+) -> Result<f64, UrdfError> {
+    let Some(d) = node.and_then(|n| n.children().find(|c| is_urdf(*c, "dynamics"))) else {
+        return Ok(0.0);
+    };
+    let Some(v) = d.attribute("damping") else {
+        return Ok(0.0);
+    };
+    let damping = scalar(v).ok_or_else(|| {
+        cx.invalid(
+            Some(d),
+            "joint",
+            joint,
+            format!("<dynamics damping=\"{v}\"> must be one finite number"),
+        )
+    })?;
+    if damping < 0.0 {
+        return Err(cx.invalid(
+            Some(d),
+            "joint",
+            joint,
+            format!("<dynamics damping=\"{v}\"> must be ≥ 0 N·m·s/rad (N·s/m)"),
+        ));
+    }
+    if *kind == JointKind::Fixed {
+        if damping != 0.0 {
+            cx.warn(
+                d,
+                format!(
+                    "<dynamics damping> of {} joint `{joint}` is ignored (it has no coordinate to damp)",
+                    kind.label()
+                ),
+            );
+        }
+        return Ok(0.0);
+    }
+    Ok(damping)
+}
+
 /// The joints between distinct bodies.
 fn joints(
     cx: &mut Ctx<'_, '_>,
@@ -828,6 +970,7 @@ fn joints(
         if kind == JointKind::Fixed && tree.fixed_bodies.contains(&j.child.link) && parent == "ground" {
             continue;
         }
+        let damping = joint_damping(cx, node, &j.name, &kind)?;
         let origin = pose_from_xyz_rpy(j.origin.xyz.0, j.origin.rpy.0);
         out.push(ModelJoint {
             name: j.name.clone(),
@@ -836,7 +979,7 @@ fn joints(
             child: child.clone(),
             parent_from_joint: ModelPose::from_pose(&(tree.body_from_link(&j.parent.link) * origin)),
             child_from_joint: ModelPose::from_pose(&tree.body_from_link(&j.child.link)),
-            damping: 0.0,
+            damping,
             spring: None,
             source: node.map_or_else(|| cx.origin.to_owned(), |n| cx.source(n)),
         });

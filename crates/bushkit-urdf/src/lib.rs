@@ -45,9 +45,11 @@ mod build;
 mod drake;
 mod error;
 mod export;
+mod graph;
 mod import;
 mod joint;
 mod math;
+mod sdf;
 mod xml;
 
 pub use bushkit_model::Handles;
@@ -56,4 +58,5 @@ pub use error::{UnknownName, UrdfError};
 pub use export::{export_sdf, export_urdf};
 pub use import::{GRAVITY, Imported, import_urdf_file, import_urdf_str};
 pub use joint::{ColliderSpec, Geometry};
+pub use sdf::{import_sdf_file, import_sdf_str};
 pub use xml::DRAKE_NS;

@@ -11,6 +11,73 @@ pub const DRAKE_NS: &str = "http://drake.mit.edu";
 /// once per level, and no URDF needs more than a handful of levels.
 const MAX_DEPTH: usize = 64;
 
+/// The text with Drake's namespace declared on the root element when the file uses the
+/// `drake:` prefix without declaring it (Drake's parsers do not check namespaces, so such files
+/// load in Drake), and the warning saying so; `None` when nothing needed to change.
+///
+/// The declaration is inserted just before the `>` of the root start tag: no line changes
+/// and only the text after the root tag on its line shifts columns.
+pub(crate) fn declare_drake(text: &str, origin: &str) -> Option<(String, String)> {
+    let e = Document::parse(text).err()?;
+    let roxmltree::Error::UnknownNamespace(prefix, _) = &e else {
+        return None;
+    };
+    if prefix != "drake" {
+        return None;
+    }
+    let end = root_start_tag_end(text)?;
+    let mut patched = String::with_capacity(text.len() + DRAKE_NS.len() + 16);
+    patched.push_str(&text[..end]);
+    patched.push_str(&format!(" xmlns:drake=\"{DRAKE_NS}\""));
+    patched.push_str(&text[end..]);
+    let root_line = text[..end].matches('\n').count() + 1;
+    let warning = format!(
+        "{origin}:{root_line}: warning: the `drake:` prefix is used without declaring \
+         xmlns:drake=\"{DRAKE_NS}\"; read as Drake's namespace (Drake's parsers do not check it; \
+         other XML tools reject the file)"
+    );
+    Some((patched, warning))
+}
+
+/// Byte offset of the `>` (or `/>`) closing the root element's start tag, skipping the XML
+/// declaration, comments, processing instructions and a DOCTYPE.
+fn root_start_tag_end(text: &str) -> Option<usize> {
+    let b = text.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &text[i..];
+        let skip_to = |pat: &str| rest.find(pat).map(|k| i + k + pat.len());
+        if rest.starts_with("<!--") {
+            i = skip_to("-->")?;
+        } else if rest.starts_with("<?") {
+            i = skip_to("?>")?;
+        } else if rest.starts_with("<!") {
+            i = skip_to(">")?;
+        } else {
+            // The root start tag: find its end outside quoted attribute values.
+            let mut quote = None;
+            for (k, c) in rest.char_indices().skip(1) {
+                match (quote, c) {
+                    (Some(q), c) if c == q => quote = None,
+                    (Some(_), _) => {}
+                    (None, '"' | '\'') => quote = Some(c),
+                    (None, '>') => {
+                        let at = i + k;
+                        return Some(if b[at - 1] == b'/' { at - 1 } else { at });
+                    }
+                    _ => {}
+                }
+            }
+            return None;
+        }
+    }
+    None
+}
+
 /// Parses `text`, with the error's position; refuses absurdly deep nesting.
 pub(crate) fn parse<'a>(text: &'a str, origin: &str) -> Result<Document<'a>, UrdfError> {
     let doc = Document::parse(text).map_err(|e| {

@@ -56,10 +56,20 @@ fn malformed_xml_gives_its_line_and_column() {
 }
 
 #[test]
-fn undeclared_drake_prefix_is_an_xml_error() {
-    let e = err("<robot name=\"r\">\n  <link name=\"a\"/>\n  <drake:linear_bushing_rpy/>\n</robot>");
+fn undeclared_prefix_other_than_drake_is_an_xml_error() {
+    // `drake:` undeclared is read as Drake's namespace (a warning, see drake_models.rs); any
+    // other undeclared prefix is malformed XML at its line.
+    let e = err("<robot name=\"r\">\n  <link name=\"a\"/>\n  <gz:plugin/>\n</robot>");
     assert!(matches!(e, UrdfError::Xml { line: 3, .. }), "{e:?}");
-    assert!(e.to_string().contains("drake"), "{e}");
+    assert!(e.to_string().contains("gz"), "{e}");
+}
+
+#[test]
+fn undeclared_drake_prefix_still_reports_drakes_missing_children() {
+    // Read as Drake's namespace, the bushing's missing frame is an error at its own line.
+    let e = err("<robot name=\"r\">\n  <link name=\"a\"/>\n  <drake:linear_bushing_rpy/>\n</robot>");
+    assert!(e.to_string().starts_with("bad.urdf:3:"), "{e}");
+    assert!(e.to_string().contains("missing <drake:bushing_frameA>"), "{e}");
 }
 
 #[test]

@@ -29,7 +29,7 @@ const ROBOT: &str = r#"<?xml version="1.0"?>
     <parent link="a"/>
     <child link="b"/>
     <axis xyz="0 0 1"/>
-    <dynamics damping="0.5" friction="0"/>
+    <dynamics damping="0.5" friction="0.2"/>
     <mimic joint="slide"/>
   </joint>
   <gazebo reference="a"><material>Gazebo/Red</material></gazebo>
@@ -60,12 +60,14 @@ fn unsupported_tags_are_warned_about_with_their_line() {
     assert!(find(w, "<sensor>").starts_with("w.urdf:12:"));
     assert!(find(w, "mesh `package://a.stl`").starts_with("w.urdf:4:"));
     assert!(find(w, "planar joint `slide`").starts_with("w.urdf:20:"));
-    assert!(find(w, "<dynamics> of joint `hinge`").starts_with("w.urdf:28:"));
+    assert!(find(w, "<dynamics friction> of joint `hinge` is not modelled").starts_with("w.urdf:28:"));
     assert!(find(w, "<mimic>").starts_with("w.urdf:29:"));
     assert!(find(w, "joint `hinge` has no <limit>").contains("unlimited"));
     assert_eq!(w.len(), 10, "{w:#?}");
     // The planar joint is dropped: `a` is a free body; the revolute joint is kept, unlimited.
     assert_eq!(imp.model.joints.len(), 1);
+    // The damping is read (as Drake reads it), the friction only warned about.
+    assert_eq!(imp.model.joints[0].damping, 0.5);
     assert_eq!(imp.model.bodies.len(), 2);
 }
 
