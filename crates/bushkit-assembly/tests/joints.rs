@@ -538,3 +538,94 @@ fn a_second_parent_is_refused() {
         ],
     );
 }
+
+/// A bob 0.5 m below a pivot on the ground, hinged about y and released at θ₀ = 0.1 rad with
+/// `child_at: None`: J on the bob is where the pivot is, 0.5 m from its centre of mass.
+fn pendulum(limits: &str) -> String {
+    format!(
+        r#"Assembly(
+    name: "pendulum",
+    gravity: (0, 0, -9.81),
+    parameters: {{ "theta0": 0.1, "d": 0.5 }},
+    bodies: [Body(name: "bob", mass: 1, inertia: Principal(moments: (0.01, 0.01, 0.01)),
+                  pose: (xyz: ("-d * sin(theta0)", 0, "-d * cos(theta0)"), rpy: (0, "theta0", 0)))],
+    joints: [Joint(name: "pivot", kind: {limits}, parent: "ground", child: "bob")],
+)"#
+    )
+}
+
+/// The bob's angle from the downward vertical about +y (Ry(θ)·(0, 0, −d) = (−d sin θ, 0,
+/// −d cos θ)) every `dt` for `steps` steps.
+fn swing(src: &str, dt: f64, steps: usize) -> Vec<f64> {
+    let a = load(src);
+    let mut built = a.build().unwrap_or_else(|e| panic!("{e}"));
+    let h = built.handles.body("bob").unwrap_or_else(|| panic!("no bob"));
+    built.world.set_dt(dt);
+    let mut out = Vec::with_capacity(steps);
+    for _ in 0..steps {
+        built.world.step().unwrap_or_else(|e| panic!("{e}"));
+        let p = built
+            .world
+            .body(h)
+            .unwrap_or_else(|| panic!("no bob body"))
+            .position()
+            .translation;
+        out.push((-p.x).atan2(-p.z));
+    }
+    out
+}
+
+#[test]
+fn a_hinged_pendulum_swings_about_the_joint_with_the_compound_period() {
+    // Compound pendulum: T₀ = 2π·√(I_pivot / (m·g·d)), I_pivot = I_c + m·d² = 0.01 + 0.25, with
+    // the finite-amplitude series T = T₀·(1 + θ₀²/16 + 11·θ₀⁴/3072). A pivot elsewhere (J at
+    // the centre of mass, say) would not swing at all.
+    let (m, g, d, theta0) = (1.0_f64, 9.81_f64, 0.5_f64, 0.1_f64);
+    let t0 = 2.0 * std::f64::consts::PI * ((0.01 + m * d * d) / (m * g * d)).sqrt();
+    let period = t0 * (1.0 + theta0.powi(2) / 16.0 + 11.0 * theta0.powi(4) / 3072.0);
+    let dt = 1e-4;
+    let theta = swing(&pendulum("Continuous(axis: (0, 1, 0))"), dt, 40_000);
+    // Downward zero crossings (θ from + to −), interpolated linearly between steps.
+    let crossings: Vec<f64> = theta
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[0] > 0.0 && w[1] <= 0.0)
+        .map(|(i, w)| (i as f64 + 1.0 + w[0] / (w[0] - w[1])) * dt)
+        .collect();
+    assert!(crossings.len() >= 2, "{crossings:?}");
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    println!(
+        "pendulum period: measured {measured:.7} s, compound-pendulum {period:.7} s (relative {:.1e}); amplitude {:.7} rad",
+        measured / period - 1.0,
+        theta.iter().copied().fold(f64::MIN, f64::max)
+    );
+    assert!(
+        // The series' next term is O(θ₀⁶) ~ 1e-7; linear interpolation of the crossings at
+        // dt = 1e-4 s errs far less than 1e-5 of the period.
+        (measured / period - 1.0).abs() < 1e-5,
+        "period {measured} s, expected {period} s"
+    );
+    // The amplitude stays θ₀ (the joint holds the bob on its circle without losing energy).
+    let max = theta.iter().copied().fold(f64::MIN, f64::max);
+    assert!((max - theta0).abs() < 1e-5, "amplitude {max}");
+}
+
+#[test]
+fn joint_limits_count_from_the_files_pose() {
+    // The file poses the bob at θ₀ = 0.1 rad: that is q = 0, so limits (−0.05, 0.3) stop the
+    // swing at θ = 0.1 − 0.05 = 0.05 rad (limits counted from the hanging pose would let it
+    // reach −0.05, the free swing −0.1).
+    let theta = swing(
+        &pendulum("Revolute(axis: (0, 1, 0), limits: (-0.05, 0.3))"),
+        1e-4,
+        10_000,
+    );
+    let min = theta.iter().copied().fold(f64::MAX, f64::min);
+    println!("limited pendulum: smallest angle {min:.6} rad");
+    // rapier's limit is a stiff constraint that lets the bob overshoot a little on impact
+    // (measured: 3e-5 rad).
+    assert!(
+        (min - 0.05).abs() < 5e-4,
+        "smallest angle {min} rad, expected 0.05"
+    );
+}
