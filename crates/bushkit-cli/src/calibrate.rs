@@ -31,9 +31,9 @@ fn read_spec(path: &Path) -> Result<CalibrationSpec> {
 
 /// Runs the command.
 pub fn run(args: &CalibrateArgs) -> Result<()> {
-    let spec = read_spec(&args.spec)?;
     let mut loaded = load(&args.model)?;
     let asm = loaded.assembly_mut("calibrate")?;
+    let spec = read_spec(&args.spec)?;
     println!(
         "calibrating {} parameter(s) against {} target(s) ({}, at most {} iterations)",
         spec.parameters.len(),

@@ -490,7 +490,7 @@ fn bad_input_gives_clear_errors() {
 #[test]
 fn help_teaches_every_command() {
     let top = ok(&["--help"]);
-    for cmd in ["check", "modes", "sweep", "export", "calibrate"] {
+    for cmd in ["check", "modes", "sweep", "export", "calibrate", "simulate"] {
         assert!(top.contains(cmd), "{cmd} missing from --help");
         let help = ok(&["help", cmd]);
         assert!(help.contains("Example"), "{cmd}: no example");
@@ -521,4 +521,473 @@ fn export_urdf_and_sdf() {
     // What Drake cannot hold is refused by name, not dropped.
     let err = fails(&["export", &data("preloaded.assembly.ron"), "--to", "urdf"], 1);
     assert!(err.contains("block-ground") && err.contains("preload"), "{err}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Every format, and `bushkit simulate`.
+// ---------------------------------------------------------------------------------------------
+
+const G: f64 = 9.81;
+
+/// `bushkit simulate ... --json`, parsed.
+fn simulate_json(args: &[&str]) -> Value {
+    let mut all = vec!["simulate"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    json(&ok(&all))
+}
+
+fn num(v: &Value, path: &[&str]) -> f64 {
+    let mut x = v;
+    for p in path {
+        x = &x[*p];
+    }
+    x.as_f64()
+        .unwrap_or_else(|| panic!("no number at {path:?} in {v}"))
+}
+
+/// The final centre of mass of body `i` of a simulate summary.
+fn com(v: &Value, i: usize) -> [f64; 3] {
+    let c = &v["bodies"][i]["com"];
+    [0, 1, 2].map(|k| c[k].as_f64().expect("com component"))
+}
+
+#[test]
+fn check_reads_urdf_from_drake() {
+    let out = ok(&["check", &data("drake/Acrobot.urdf")]);
+    assert!(out.lines().next().is_some_and(|l| l.ends_with(": OK")), "{out}");
+    assert_eq!(summary(&out, "assembly"), "Acrobot");
+    assert_eq!(summary(&out, "format"), "URDF");
+    // base_link is massless and welded to `world`: the ground. upper and lower links, 1 kg each.
+    assert_eq!(summary(&out, "bodies"), "2 (2 free, 0 fixed)");
+    assert_eq!(summary(&out, "joints"), "2 (2 continuous)");
+    assert_eq!(summary(&out, "total mass"), "2.000 kg (free bodies)");
+    assert!(
+        summary(&out, "gravity").starts_with("(0, 0, -9.81) m/s²"),
+        "{out}"
+    );
+    assert_eq!(summary(&out, "parameters"), "0");
+
+    let out = ok(&["check", &data("drake/StrandbeestBushings.urdf")]);
+    assert_eq!(summary(&out, "assembly"), "Strandbeest");
+    // 141 links, 139 joints, 36 bushings closing the loops (grep of the file).
+    let text = std::fs::read_to_string(data("drake/StrandbeestBushings.urdf")).expect("file");
+    assert_eq!(
+        summary(&out, "bushings"),
+        text.matches("<drake:linear_bushing_rpy>").count().to_string()
+    );
+    let joints = summary(&out, "joints");
+    assert!(
+        joints.starts_with(&format!("{} (", text.matches("<joint ").count() - 2)),
+        "{joints}"
+    );
+}
+
+#[test]
+fn an_unknown_extension_lists_the_three_formats() {
+    for cmd in ["check", "modes", "sweep", "export", "calibrate", "simulate"] {
+        let mut args = vec![cmd, "model.xml"];
+        args.extend(match cmd {
+            "sweep" => &["--input", "ground", "--output", "x", "--channel", "y"][..],
+            "export" => &["--to", "json"][..],
+            "calibrate" => &["--spec", "spec.ron"][..],
+            "simulate" => &["--duration", "1"][..],
+            _ => &[][..],
+        });
+        let err = fails(&args, 1);
+        assert!(
+            err.contains("model.xml")
+                && err.contains("`.xml`")
+                && err.contains(".assembly.ron")
+                && err.contains(".urdf")
+                && err.contains(".sdf"),
+            "{cmd}: {err}"
+        );
+    }
+}
+
+#[test]
+fn set_on_a_urdf_is_refused_as_ron_only() {
+    let err = fails(&["modes", &data("drake/Acrobot.urdf"), "--set", "k=2"], 1);
+    assert!(
+        err.contains("--set k=2") && err.contains("RON-only") && err.contains("--to ron"),
+        "{err}"
+    );
+    let spec = scratch("set_on_a_urdf").join("spec.ron");
+    std::fs::write(
+        &spec,
+        "(gravity: false, max_iterations: 5, freq_grid_hz: [], parameters: [], targets: [])",
+    )
+    .expect("write spec");
+    let err = fails(
+        &[
+            "calibrate",
+            &data("pendulum.urdf"),
+            "--spec",
+            &spec.display().to_string(),
+        ],
+        1,
+    );
+    assert!(
+        err.contains("named parameters") && err.contains(".assembly.ron"),
+        "{err}"
+    );
+}
+
+/// A free fall under rapier's symplectic Euler (v += g·dt, then x += v·dt): after n steps
+/// y = y0 − g·dt²·n(n+1)/2 and v = −g·n·dt, ½·g·dt·t from the exact ½·g·t². The energy
+/// balance is then short by exactly ½·m·g²·dt²·n (kinetic ½m(gndt)² against the potential
+/// m·g²·dt²·n(n+1)/2 lost): the integrator's own error, reported as unaccounted.
+#[test]
+fn simulate_free_fall_is_symplectic_euler_to_the_digit() {
+    let (dt, n, m, y0) = (1e-3, 500usize, 2.0, 2.0);
+    let s = simulate_json(&[&data("fall.assembly.ron"), "--duration", "0.5", "--dt", "1e-3"]);
+    assert_eq!(s["steps"].as_u64(), Some(n as u64));
+    assert_eq!(s["integrator"], "explicit");
+    assert_eq!(s["format"], "ron");
+    let t = num(&s, &["simulated_time_s"]);
+    assert!((t - 0.5).abs() < 1e-12, "{t}");
+    let nf = n as f64;
+    let y = y0 - G * dt * dt * nf * (nf + 1.0) / 2.0;
+    let c = com(&s, 0);
+    assert!((c[1] - y).abs() < 1e-12, "y {} vs {y}", c[1]);
+    assert!((c[0] - 0.5).abs() < 1e-15 && (c[2] + 0.25).abs() < 1e-15, "{c:?}");
+    // First order: the discrete fall is ½·g·dt·t longer than the exact one.
+    let exact = y0 - 0.5 * G * t * t;
+    assert!((exact - c[1] - 0.5 * G * dt * t).abs() < 1e-12);
+    let v = s["bodies"][0]["linvel"][1].as_f64().expect("vy");
+    assert!((v + G * nf * dt).abs() < 1e-12, "{v}");
+    let kinetic = num(&s, &["energy", "final", "kinetic"]);
+    assert!((kinetic - 0.5 * m * (G * nf * dt).powi(2)).abs() < 1e-9);
+    let unaccounted = num(&s, &["energy", "unaccounted_j"]);
+    let expected = -0.5 * m * G * G * dt * dt * nf;
+    assert!(
+        (unaccounted - expected).abs() < 1e-9,
+        "{unaccounted} vs {expected}"
+    );
+    assert_eq!(num(&s, &["energy", "dissipated_j"]), 0.0);
+
+    // Without gravity nothing moves.
+    let s = simulate_json(&[
+        &data("fall.assembly.ron"),
+        "--duration",
+        "0.5",
+        "--dt",
+        "1e-3",
+        "--gravity",
+        "off",
+    ]);
+    assert_eq!(com(&s, 0), [0.5, 2.0, -0.25]);
+}
+
+#[test]
+fn simulate_writes_trajectories_every_n_steps() {
+    let dir = scratch("simulate_csv");
+    let csv = dir.join("fall.csv");
+    let csv_s = csv.display().to_string();
+    let dt = 1e-3;
+    let out = ok(&[
+        "simulate",
+        &data("fall.assembly.ron"),
+        "--duration",
+        "0.5",
+        "--dt",
+        "1e-3",
+        "--csv",
+        &csv_s,
+        "--every",
+        "100",
+    ]);
+    assert_eq!(summary(&out, "steps"), "500");
+    let text = std::fs::read_to_string(&csv).expect("csv written");
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t,ball.x,ball.y,ball.z,ball.rx,ball.ry,ball.rz")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+        .collect();
+    // t = 0 and every 100 steps: 0, 0.1, ..., 0.5 s.
+    assert_eq!(rows.len(), 6, "{text}");
+    for (k, r) in rows.iter().enumerate() {
+        let n = (100 * k) as f64;
+        assert!((r[0] - n * dt).abs() < 1e-12, "{r:?}");
+        let y = 2.0 - G * dt * dt * n * (n + 1.0) / 2.0;
+        assert!((r[2] - y).abs() < 1e-12, "row {k}: {} vs {y}", r[2]);
+        assert_eq!(&r[4..], &[0.0, 0.0, 0.0], "no rotation");
+    }
+    // --sample-dt 0.25 s at dt 1 ms: every 250 steps, 3 rows.
+    ok(&[
+        "simulate",
+        &data("fall.assembly.ron"),
+        "--duration",
+        "0.5",
+        "--dt",
+        "1e-3",
+        "--csv",
+        &csv_s,
+        "--sample-dt",
+        "0.25",
+    ]);
+    let text = std::fs::read_to_string(&csv).expect("csv written");
+    let times: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().and_then(|t| t.parse().ok()).expect("t"))
+        .collect();
+    assert_eq!(times.len(), 3, "{text}");
+    assert!((times[1] - 0.25).abs() < 1e-12 && (times[2] - 0.5).abs() < 1e-12);
+}
+
+/// The damped single degree of freedom of `sdof.assembly.ron`, released at the bushing's rest
+/// position under gravity: u(t) = δ·(1 − e^{−ζωt}(cos ω_d t + ζ/√(1−ζ²)·sin ω_d t)) below the
+/// start, δ = m·g/k; the dampers have dissipated D = m·g·u − ½·k·u² − ½·m·u̇² (the exact
+/// solution's energy balance).
+fn sdof_exact(t: f64) -> (f64, f64) {
+    let (m, k, zeta) = (1.0_f64, 1000.0_f64, 0.1_f64);
+    let w = (k / m).sqrt();
+    let wd = w * (1.0 - zeta * zeta).sqrt();
+    let delta = m * G / k;
+    let e = (-zeta * w * t).exp();
+    let r = zeta / (1.0 - zeta * zeta).sqrt();
+    let u = delta * (1.0 - e * ((wd * t).cos() + r * (wd * t).sin()));
+    // u̇ = δ·e^{−ζωt}·(ω²/ω_d)·sin ω_d t.
+    let du = delta * e * (w * w / wd) * (wd * t).sin();
+    let dissipated = m * G * u - 0.5 * k * u * u - 0.5 * m * du * du;
+    (u, dissipated)
+}
+
+#[test]
+fn simulate_damped_sdof_matches_the_exact_response_and_balances_energy() {
+    let t = 0.3;
+    let (u, d) = sdof_exact(t);
+    let delta = G / 1000.0;
+    let omega = 1000.0_f64.sqrt();
+    // Error bounds of the phase accumulated over ω·t = 9.5 rad: the trapezoid (implicit)
+    // lengthens the period by (ω·dt)²/12; rapier's symplectic Euler with bushkit's half-step
+    // damping velocity is second order too, with a constant taken as 1 instead of 1/12.
+    for (integrator, dt, constant) in [
+        ("explicit", 1e-4, 1.0),
+        ("implicit", 1e-4, 1.0 / 12.0),
+        ("implicit", 1e-3, 1.0 / 12.0),
+    ] {
+        let s = simulate_json(&[
+            &data("sdof.assembly.ron"),
+            "--duration",
+            "0.3",
+            "--dt",
+            &dt.to_string(),
+            "--integrator",
+            integrator,
+        ]);
+        assert_eq!(s["integrator"], integrator);
+        let y = com(&s, 0)[1];
+        let h = omega * dt;
+        let tol = delta * omega * t * constant * h * h;
+        assert!(
+            ((1.0 - y) - u).abs() < tol,
+            "{integrator} dt {dt}: u {} vs exact {u} (tolerance {tol:e})",
+            1.0 - y
+        );
+        let dissipated = num(&s, &["energy", "dissipated_j"]);
+        let exchanged = num(&s, &["energy", "exchanged_j"]);
+        let unaccounted = num(&s, &["energy", "unaccounted_j"]);
+        // The same bound on the energies, of order m·g·δ.
+        let e_tol = G * tol;
+        assert!(
+            (dissipated - d).abs() < e_tol,
+            "{integrator} dt {dt}: dissipated {dissipated} vs exact {d} (tolerance {e_tol:e})"
+        );
+        // The balance (trapezoidal sum of the damping power) closes to 0.01 % of the energy
+        // exchanged.
+        assert!(
+            unaccounted.abs() < 1e-4 * exchanged,
+            "{integrator} dt {dt}: unaccounted {unaccounted} of {exchanged} J"
+        );
+    }
+}
+
+/// A URDF pendulum released horizontally: a quarter period of a 90° swing is
+/// √(L_eq/g)·K(sin 45°), L_eq = I_pivot/(m·L), with K the complete elliptic integral (by the
+/// arithmetic-geometric mean); at the bottom ½·I_pivot·ω² = m·g·L.
+#[test]
+fn simulate_urdf_pendulum_reaches_the_bottom_at_a_quarter_period() {
+    let (m, l, ic) = (1.0_f64, 0.5_f64, 1e-6_f64);
+    let i_pivot = m * l * l + ic;
+    let k = std::f64::consts::FRAC_1_SQRT_2;
+    let (mut a, mut b) = (1.0_f64, (1.0 - k * k).sqrt());
+    for _ in 0..10 {
+        (a, b) = (0.5 * (a + b), (a * b).sqrt());
+    }
+    let big_k = std::f64::consts::PI / (2.0 * a);
+    let quarter = (i_pivot / (m * l) / G).sqrt() * big_k;
+    let dt = 1e-4;
+    let s = simulate_json(&[
+        &data("pendulum.urdf"),
+        "--duration",
+        &quarter.to_string(),
+        "--dt",
+        "1e-4",
+    ]);
+    assert_eq!(s["format"], "urdf");
+    // URDF carries no gravity: (0, 0, −9.81) m/s².
+    assert_eq!(s["gravity"], serde_json::json!([0.0, 0.0, -9.81]));
+    let t = num(&s, &["simulated_time_s"]);
+    let c = com(&s, 0);
+    let v_bottom = (2.0 * m * G * l / i_pivot).sqrt() * l;
+    // Past the bottom by t − T/4 at v_bottom, to one step's timing (first-order method).
+    let x = -v_bottom * (t - quarter);
+    assert!((c[0] - x).abs() < v_bottom * dt, "x {} vs {x}", c[0]);
+    assert!((c[2] + l).abs() < 1e-4, "z {}", c[2]);
+    let kinetic = num(&s, &["energy", "final", "kinetic"]);
+    assert!(
+        (kinetic - m * G * l).abs() < 1e-3 * m * G * l,
+        "kinetic {kinetic} vs m·g·L {}",
+        m * G * l
+    );
+    // rapier's joint is the only other party: 0.1 % of the energy exchanged.
+    let unaccounted = num(&s, &["energy", "unaccounted_j"]);
+    assert!(unaccounted.abs() < 1e-3 * num(&s, &["energy", "exchanged_j"]));
+}
+
+#[test]
+fn simulate_prints_speed_and_the_energy_balance() {
+    let out = ok(&[
+        "simulate",
+        &data("drake/Acrobot.urdf"),
+        "--duration",
+        "0.2",
+        "--dt",
+        "1e-3",
+        "--integrator",
+        "implicit",
+    ]);
+    assert!(
+        out.starts_with("Acrobot: 0.2 s from the file's pose at rest, implicit integrator, dt 1e-3 s"),
+        "{out}"
+    );
+    assert!(
+        summary(&out, "gravity").contains("(0, 0, -9.81) m/s²") && out.contains("Drake's default"),
+        "{out}"
+    );
+    assert_eq!(summary(&out, "steps"), "200");
+    assert_eq!(summary(&out, "simulated time"), "0.200000 s");
+    let sps: f64 = summary(&out, "steps per second").parse().expect("a number");
+    assert!(sps > 0.0);
+    // Hanging straight down at rest: an equilibrium, nothing moves; potential −m·g·z summed:
+    // upper COM at z = −0.5, lower at −1 − 1 = −2 (1 kg each): −9.81·(0.5 + 2) = −24.525 J.
+    let total = summary(&out, "total");
+    let cols: Vec<f64> = total
+        .split_whitespace()
+        .map(|x| x.parse().expect("number"))
+        .collect();
+    assert_eq!(cols.len(), 3, "{total}");
+    assert!(
+        (cols[0] + 24.525).abs() < 1e-9 && (cols[1] + 24.525).abs() < 1e-6,
+        "{total}"
+    );
+    for key in ["dissipated by the dampers", "unaccounted"] {
+        assert!(out.contains(key), "{key}: {out}");
+    }
+}
+
+#[test]
+fn simulate_refuses_bad_input_and_reports_divergence() {
+    let sdof = data("sdof.assembly.ron");
+    let err = fails(&["simulate", &sdof, "--duration", "0"], 1);
+    assert!(
+        err.contains("--duration must be") && err.contains("> 0, got 0"),
+        "{err}"
+    );
+    let err = fails(&["simulate", &sdof, "--duration=-1"], 1);
+    assert!(
+        err.contains("--duration must be") && err.contains("got -1"),
+        "{err}"
+    );
+    for dt in ["0", "-1e-3", "NaN"] {
+        let err = fails(&["simulate", &sdof, "--duration", "1", &format!("--dt={dt}")], 1);
+        assert!(
+            err.contains("--dt must be a finite number of seconds > 0"),
+            "{dt}: {err}"
+        );
+    }
+    let err = fails(&["simulate", &sdof, "--duration", "1", "--every", "0"], 1);
+    assert!(err.contains("--every"), "{err}");
+    let err = fails(
+        &[
+            "simulate",
+            &sdof,
+            "--duration",
+            "1",
+            "--sample-dt",
+            "1e-5",
+            "--dt",
+            "1e-3",
+        ],
+        1,
+    );
+    assert!(
+        err.contains("--sample-dt") && err.contains("shorter than the time step"),
+        "{err}"
+    );
+
+    // The explicit stability check stays: ω_max ≤ √(2·k/m) (Gershgorin) = 44.7 rad/s, so a
+    // 0.1 s step is refused naming the bushing; the implicit integrator takes it with a warning
+    // of the period error (ω·dt)²/12 = 4.47²/12 = 167 %.
+    let err = fails(&["simulate", &sdof, "--duration", "1", "--dt", "0.1"], 1);
+    assert!(
+        err.contains("--dt 1e-1 s exceeds the explicit stability limit")
+            && err.contains("`mount`")
+            && err.contains("`mass`")
+            && err.contains("--integrator implicit"),
+        "{err}"
+    );
+    let o = bushkit(&[
+        "simulate",
+        &sdof,
+        "--duration",
+        "1",
+        "--dt",
+        "0.1",
+        "--integrator",
+        "implicit",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let warn = stderr(&o);
+    let pct = 100.0 * (2000.0_f64.sqrt() * 0.1).powi(2) / 12.0;
+    assert!(
+        warn.contains("period error") && warn.contains(&format!("{pct:.1} %")) && warn.contains("'mount'"),
+        "{warn}"
+    );
+
+    // rapier caps speeds at 400 m/s and the core stops a run whose bodies come within 0.1 % of
+    // it: a free fall gets there at the first step with g·t ≥ 399.6 m/s (t = 40.74 s at
+    // dt = 0.01 s). The error names the body and the time.
+    let err = fails(
+        &[
+            "simulate",
+            &data("fall.assembly.ron"),
+            "--duration",
+            "60",
+            "--dt",
+            "0.01",
+        ],
+        1,
+    );
+    assert!(
+        err.contains("body 'ball'") && err.contains("velocity cap"),
+        "{err}"
+    );
+    let at: f64 = err
+        .split("t = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no time in {err}"));
+    let expected = (0.999 * 400.0 / (G * 0.01)).ceil() * 0.01;
+    assert!(
+        (at - expected).abs() < 1e-9,
+        "diverged at {at} s, expected {expected} s"
+    );
 }
