@@ -60,6 +60,10 @@ pub enum ModalError {
     /// An element refers to a body missing from the world.
     #[error(transparent)]
     Core(#[from] bushkit_core::CoreError),
+    /// The world's joints do not form a tree the linearization can use (a loop closed by joints,
+    /// a component anchored twice, an unsupported joint): the message names the joints.
+    #[error(transparent)]
+    Tree(#[from] bushkit_core::tree::TreeError),
     /// Eigen solver failure.
     #[error("eigen solver failed: {0}")]
     Eigen(String),

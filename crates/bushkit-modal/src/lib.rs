@@ -9,8 +9,10 @@
 //! ```
 //!
 //! Coordinates are 6 per dynamic body (centre-of-mass translation and small rotation in world
-//! axes, minus locked axes); K includes the geometric stiffness of elements loaded by gravity or
-//! preload, and comes from the elements' exact Jacobians. Modes carry participation factors,
+//! axes, minus locked axes); a world with rapier joints is solved in its joint-tree coordinates
+//! and expanded back to those (see [`reduction`], ADR 0005). K includes the geometric stiffness
+//! of elements loaded by gravity or preload (and of joints), and comes from the elements' exact
+//! Jacobians. Modes carry participation factors,
 //! effective masses and the relevance rule of Valentini & Pennestrì (2016).
 //!
 //! [`describe`] names each mode in generic words (vertical, pitch, fore-aft bending, torsion, …)
@@ -23,6 +25,7 @@ pub mod classify;
 pub mod error;
 pub mod linear;
 pub mod modes;
+pub mod reduction;
 
 pub use analysis::{Analysis, AnalysisError, analyze, classify_options};
 pub use classify::{
@@ -31,9 +34,10 @@ pub use classify::{
 pub use error::ModalError;
 pub use linear::{
     Axis, BodyInfo, ElementStiffness, Equilibrium, EquilibriumOptions, LinearModel, LinearizeOptions,
-    equilibrium, linearize, linearize_with, residual,
+    equilibrium, generalized_residual, linearize, linearize_with, residual,
 };
 pub use modes::{
     DampedMode, Mode, ModeOptions, Modes, critical_time_step, damped_modes, modes, modes_with,
     rigid_directions,
 };
+pub use reduction::Reduction;

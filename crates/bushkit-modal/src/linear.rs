@@ -4,6 +4,10 @@
 //! about it, both in world axes (6 per body, minus the axes rapier locks). Fixed and kinematic
 //! bodies are the *base*: their 6 coordinates enter only through the coupling matrices
 //! `k_base`, `c_base` used for base excitation.
+//!
+//! A world whose dynamic bodies are connected by rapier impulse joints is solved in the minimal
+//! coordinates of its joint tree instead (ADR 0005, [`crate::reduction`]): the equilibrium by
+//! Newton on the generalized force, the linear model's dynamics in [`LinearModel::reduction`].
 
 use std::collections::HashMap;
 
@@ -14,6 +18,7 @@ use bushkit_core::{BodyState, World};
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::ModalError;
+use crate::reduction::{self, Reduction};
 
 /// One tangent coordinate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -87,6 +92,13 @@ pub struct ElementStiffness {
 }
 
 /// M ẍ + C ẋ + K x = −K_b x_b − C_b ẋ_b, at an equilibrium.
+///
+/// For a world with joints on its dynamic bodies, `m`, `k`, `c`, `k_base` and `c_base` are the
+/// unconstrained matrices of the bodies' tangent coordinates (inertia and elements, joints
+/// ignored) and the dynamics are those of [`LinearModel::reduction`], in joint coordinates:
+/// `M_r θ̈ + C_r θ̇ + K_r θ = −K_b,r x_b − C_b,r ẋ_b − M_b,r ẍ_b`, body motion `x = J·θ + B·x_b`.
+/// Mode shapes and responses are expanded to the body coordinates, so everything indexed by
+/// `dofs` works for both.
 #[derive(Clone, Debug)]
 pub struct LinearModel {
     /// Mass matrix (free coordinates).
@@ -105,18 +117,28 @@ pub struct LinearModel {
     pub bodies: Vec<BodyInfo>,
     /// Per-element stiffness and damping.
     pub elements: Vec<ElementStiffness>,
-    /// ‖K − Kᵀ‖/‖K‖ before symmetrisation (zero at an exact equilibrium of a conservative model).
+    /// ‖K − Kᵀ‖/‖K‖ before symmetrisation (zero at an exact equilibrium of a conservative model);
+    /// of the reduced stiffness for a jointed world.
     pub asymmetry: f64,
     /// Gravity used [m/s²].
     pub gravity: Vector,
-    /// Residual of the operating point (∞-norm) [N, N·m].
+    /// Residual of the operating point (∞-norm) [N, N·m]; of the generalized force for a jointed
+    /// world.
     pub residual: f64,
+    /// The joint-coordinate dynamics of a world with joints on its dynamic bodies (`None`: a
+    /// jointless world, whose dynamics are `m`, `c`, `k` themselves).
+    pub reduction: Option<Reduction>,
 }
 
 impl LinearModel {
-    /// Number of free coordinates.
+    /// Number of free (body tangent) coordinates: the rows of mode shapes and responses.
     pub fn n(&self) -> usize {
         self.dofs.len()
+    }
+    /// Number of coordinates the dynamics are solved in (the joint coordinates of a jointed
+    /// world, else [`LinearModel::n`]): the number of modes.
+    pub fn n_coordinates(&self) -> usize {
+        self.reduction.as_ref().map_or(self.n(), Reduction::n)
     }
     /// Index of a body by name.
     pub fn body_index(&self, name: &str) -> Option<usize> {
@@ -207,14 +229,14 @@ impl Equilibrium {
 }
 
 /// The structure of a world: bodies, their coordinates, base coordinates.
-struct Layout {
-    bodies: Vec<BodyInfo>,
-    dofs: Vec<(usize, Axis)>,
-    n_base: usize,
-    index_of: HashMap<RigidBodyHandle, usize>,
+pub(crate) struct Layout {
+    pub(crate) bodies: Vec<BodyInfo>,
+    pub(crate) dofs: Vec<(usize, Axis)>,
+    pub(crate) n_base: usize,
+    pub(crate) index_of: HashMap<RigidBodyHandle, usize>,
 }
 
-fn layout(world: &World, states: &HashMap<RigidBodyHandle, BodyState>) -> Layout {
+pub(crate) fn layout(world: &World, states: &HashMap<RigidBodyHandle, BodyState>) -> Layout {
     let mut handles: Vec<RigidBodyHandle> = world.physics.bodies.iter().map(|(h, _)| h).collect();
     handles.sort_by_key(|h| h.into_raw_parts());
     let mut bodies = Vec::new();
@@ -282,16 +304,19 @@ fn layout(world: &World, states: &HashMap<RigidBodyHandle, BodyState>) -> Layout
 }
 
 /// Assembled residual and tangent matrices at given states.
-struct Assembled {
-    residual: DVector<f64>,
-    k: DMatrix<f64>,
-    c: DMatrix<f64>,
-    k_base: DMatrix<f64>,
-    c_base: DMatrix<f64>,
-    elements: Vec<ElementStiffness>,
+pub(crate) struct Assembled {
+    /// Net wrench on every free coordinate (elements and gravity).
+    pub(crate) residual: DVector<f64>,
+    /// −∂W/∂x, unsymmetrised.
+    pub(crate) k: DMatrix<f64>,
+    /// −∂W/∂ẋ, unsymmetrised.
+    pub(crate) c: DMatrix<f64>,
+    pub(crate) k_base: DMatrix<f64>,
+    pub(crate) c_base: DMatrix<f64>,
+    pub(crate) elements: Vec<ElementStiffness>,
 }
 
-fn assemble(
+pub(crate) fn assemble(
     world: &World,
     lay: &Layout,
     gravity: Vector,
@@ -409,7 +434,7 @@ fn worst_body(lay: &Layout, r: &DVector<f64>) -> (f64, String) {
     best
 }
 
-fn load_scale(lay: &Layout, gravity: Vector) -> f64 {
+pub(crate) fn load_scale(lay: &Layout, gravity: Vector) -> f64 {
     let w: f64 = lay
         .bodies
         .iter()
@@ -442,7 +467,14 @@ fn update_states(lay: &mut Layout, dq: &DVector<f64>, step: f64) {
 
 /// Static equilibrium by Newton's method on the force residual with a backtracking line search,
 /// using the elements' exact Jacobians. Starts from the world's current poses.
+///
+/// A world with joints on its dynamic bodies is solved in joint coordinates: Newton on the
+/// generalized force `Q = JᵀW` with the reduced tangent stiffness, poses moved by the joint
+/// tree's exact forward kinematics (ADR 0005).
 pub fn equilibrium(world: &World, opts: &EquilibriumOptions) -> Result<Equilibrium, ModalError> {
+    if let Some(tree) = reduction::joint_tree(world)? {
+        return reduction::equilibrium(world, opts, &tree);
+    }
     let start = Equilibrium::current(world, opts.gravity);
     let gravity = start.gravity;
     let mut lay = layout(world, &start.states);
@@ -526,7 +558,8 @@ impl Default for LinearizeOptions {
     }
 }
 
-/// Linearize at an equilibrium (refuses a point that is not one).
+/// Linearize at an equilibrium (refuses a point that is not one). A world with joints on its
+/// dynamic bodies gets its joint-coordinate dynamics in [`LinearModel::reduction`].
 pub fn linearize(world: &World, eq: &Equilibrium) -> Result<LinearModel, ModalError> {
     linearize_with(world, eq, &LinearizeOptions::default())
 }
@@ -537,6 +570,9 @@ pub fn linearize_with(
     eq: &Equilibrium,
     opts: &LinearizeOptions,
 ) -> Result<LinearModel, ModalError> {
+    if let Some(tree) = reduction::joint_tree(world)? {
+        return reduction::linearize(world, eq, opts, tree);
+    }
     let lay = layout(world, &eq.states);
     let n = lay.dofs.len();
     if n == 0 {
@@ -553,21 +589,7 @@ pub fn linearize_with(
             body,
         });
     }
-    let mut m = DMatrix::zeros(n, n);
-    for b in &lay.bodies {
-        for i in 0..6 {
-            let Some(di) = b.dofs[i] else { continue };
-            if i < 3 {
-                m[(di, di)] = b.mass;
-            } else {
-                for j in 3..6 {
-                    if let Some(dj) = b.dofs[j] {
-                        m[(di, dj)] = b.inertia[i - 3][j - 3];
-                    }
-                }
-            }
-        }
-    }
+    let m = mass_matrix(&lay);
     let k_norm = a.k.norm().max(f64::MIN_POSITIVE);
     let asymmetry = (&a.k - a.k.transpose()).norm() / k_norm;
     let k = (&a.k + a.k.transpose()) * 0.5;
@@ -584,17 +606,75 @@ pub fn linearize_with(
         asymmetry,
         gravity: eq.gravity,
         residual,
+        reduction: None,
     })
 }
 
+/// The block-diagonal mass matrix of the free coordinates (mass, inertia about the COM in world
+/// axes).
+pub(crate) fn mass_matrix(lay: &Layout) -> DMatrix<f64> {
+    let n = lay.dofs.len();
+    let mut m = DMatrix::zeros(n, n);
+    for b in &lay.bodies {
+        for i in 0..6 {
+            let Some(di) = b.dofs[i] else { continue };
+            if i < 3 {
+                m[(di, di)] = b.mass;
+            } else {
+                for j in 3..6 {
+                    if let Some(dj) = b.dofs[j] {
+                        m[(di, dj)] = b.inertia[i - 3][j - 3];
+                    }
+                }
+            }
+        }
+    }
+    m
+}
+
 /// The net force/torque on every free coordinate at the states of `eq` (elements + gravity).
+/// In a jointed world this includes what the joints carry; see [`generalized_residual`].
 pub fn residual(world: &World, eq: &Equilibrium) -> Result<DVector<f64>, ModalError> {
     let lay = layout(world, &eq.states);
     Ok(assemble(world, &lay, eq.gravity, false)?.residual)
 }
 
+/// The generalized force at the states of `eq`: `Q = JᵀW` over the joint coordinates of a
+/// jointed world (zero at its equilibrium), [`residual`] for a jointless one [N, N·m].
+pub fn generalized_residual(world: &World, eq: &Equilibrium) -> Result<DVector<f64>, ModalError> {
+    match reduction::joint_tree(world)? {
+        Some(tree) => reduction::generalized_force(world, eq, &tree),
+        None => residual(world, eq),
+    }
+}
+
 impl LinearModel {
-    /// The operating point moved by tangent coordinates `dq` (for checks and animations).
+    /// The operating point moved by `dq` in the coordinates of the dynamics: the joint
+    /// coordinates of a jointed model (exact forward kinematics, joints stay satisfied), else
+    /// the tangent coordinates ([`LinearModel::perturbed`]).
+    pub fn perturbed_coordinates(&self, eq: &Equilibrium, dq: &DVector<f64>) -> Equilibrium {
+        match &self.reduction {
+            Some(red) => {
+                let mut out = eq.clone();
+                red.tree.advance(&mut out.states, dq);
+                out
+            }
+            None => self.perturbed(eq, dq),
+        }
+    }
+
+    /// Body tangent motion of coordinates `q` of the dynamics: `J·q` for a jointed model, `q`
+    /// itself otherwise.
+    pub fn expand(&self, q: &DVector<f64>) -> DVector<f64> {
+        match &self.reduction {
+            Some(red) => &red.basis * q,
+            None => q.clone(),
+        }
+    }
+
+    /// The operating point moved by tangent coordinates `dq` (for checks and animations). For a
+    /// jointed model this moves each body independently (joints are satisfied to first order
+    /// only); see [`LinearModel::perturbed_coordinates`].
     pub fn perturbed(&self, eq: &Equilibrium, dq: &DVector<f64>) -> Equilibrium {
         let mut out = eq.clone();
         for b in self.bodies.iter().filter(|b| b.base.is_none()) {

@@ -46,6 +46,9 @@ pub struct Mode {
     pub relevant_in: [bool; 6],
     /// Zero-frequency mode.
     pub rigid: bool,
+    /// The shape in joint coordinates φ_r (jointed models only; the body shape is `J·φ_r`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coordinate_shape: Option<Vec<f64>>,
 }
 
 impl Mode {
@@ -69,8 +72,13 @@ impl Mode {
 pub struct Modes {
     /// Modes in ascending frequency.
     pub modes: Vec<Mode>,
-    /// Mass-normalised shapes, one column per mode (ΦᵀMΦ = I).
+    /// Mass-normalised shapes in the body tangent coordinates, one column per mode (ΦᵀMΦ = I);
+    /// for a jointed model the expanded shapes `J·Φ_r` (n rows, one column per joint-coordinate
+    /// mode).
     pub shapes: DMatrix<f64>,
+    /// For a jointed model, the shapes in joint coordinates Φ_r (ΦᵀM_rΦ = I), columns as
+    /// `shapes`; `None` for a jointless one.
+    pub coordinate_shapes: Option<DMatrix<f64>>,
     /// Total mass (translations) or inertia about the reference point (rotations) per direction.
     pub total_mass: [f64; 6],
     /// Reference point used for rotations.
@@ -144,32 +152,88 @@ fn default_reference(lin: &LinearModel) -> Vector {
     Vector::ZERO
 }
 
-/// Modes with options: generalised symmetric eigenproblem K φ = ω² M φ by block Cholesky of M.
-pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalError> {
-    let n = lin.n();
-    if n == 0 {
-        return Err(ModalError::NoDofs);
-    }
-    let l = mass_factor(lin)?;
+/// Eigenvalues in ascending order with their mass-normalised shapes.
+struct Eigen {
+    /// ω², ascending.
+    values: Vec<f64>,
+    /// Shapes in the body tangent coordinates (n × modes).
+    shapes: DMatrix<f64>,
+    /// Shapes in joint coordinates (jointed models).
+    coordinate_shapes: Option<DMatrix<f64>>,
+}
+
+/// `K φ = ω² M φ` by `A = L⁻¹KL⁻ᵀ` with `M = LLᵀ`; shapes `L⁻ᵀv`, sorted by ω².
+fn generalized_eigen(k: &DMatrix<f64>, l: DMatrix<f64>) -> Result<(Vec<f64>, DMatrix<f64>), ModalError> {
+    let n = k.nrows();
     let linv = l
-        .clone()
         .try_inverse()
         .ok_or_else(|| ModalError::Eigen("mass factor not invertible".into()))?;
-    let a = &linv * &lin.k * linv.transpose();
+    let a = &linv * k * linv.transpose();
     let a = (&a + a.transpose()) * 0.5;
     let eig = a.symmetric_eigen();
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-    let lam_max = eig.eigenvalues.iter().fold(0.0f64, |m, &x| m.max(x.abs()));
-    let zero_tol = opts.zero_tolerance * lam_max.max(f64::MIN_POSITIVE);
     let linv_t = linv.transpose();
     let mut shapes = DMatrix::zeros(n, n);
     for (c, &i) in order.iter().enumerate() {
         let phi = &linv_t * eig.eigenvectors.column(i);
         shapes.set_column(c, &phi);
     }
+    Ok((order.iter().map(|&i| eig.eigenvalues[i]).collect(), shapes))
+}
+
+fn eigen(lin: &LinearModel) -> Result<Eigen, ModalError> {
+    let Some(red) = &lin.reduction else {
+        let (values, shapes) = generalized_eigen(&lin.k, mass_factor(lin)?)?;
+        return Ok(Eigen {
+            values,
+            shapes,
+            coordinate_shapes: None,
+        });
+    };
+    let l = red.m.clone().cholesky().map(|c| c.l()).ok_or_else(|| {
+        // The coordinate with the smallest diagonal mass is the likeliest culprit.
+        let i = (0..red.n())
+            .min_by(|&a, &b| red.m[(a, a)].total_cmp(&red.m[(b, b)]))
+            .unwrap_or(0);
+        ModalError::SingularMass {
+            body: lin
+                .bodies
+                .iter()
+                .find(|b| red.coordinates.get(i).is_some_and(|c| c.body == b.handle))
+                .map_or_else(String::new, |b| b.name.clone()),
+            detail: format!(
+                "reduced mass matrix not positive definite at joint coordinate '{}' (diagonal {})",
+                red.coordinates.get(i).map_or("", |c| c.label.as_str()),
+                red.m.get((i, i)).copied().unwrap_or(f64::NAN)
+            ),
+        }
+    })?;
+    let (values, coordinate_shapes) = generalized_eigen(&red.k, l)?;
+    Ok(Eigen {
+        values,
+        shapes: &red.basis * &coordinate_shapes,
+        coordinate_shapes: Some(coordinate_shapes),
+    })
+}
+
+/// Modes with options: generalised symmetric eigenproblem K φ = ω² M φ by block Cholesky of M;
+/// for a jointed model in its joint coordinates (dense Cholesky of `M_r`), the shapes expanded
+/// to the body coordinates, φ = J·φ_r.
+pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalError> {
+    if lin.n() == 0 || lin.n_coordinates() == 0 {
+        return Err(ModalError::NoDofs);
+    }
+    let Eigen {
+        values,
+        shapes,
+        coordinate_shapes,
+    } = eigen(lin)?;
+    let n = values.len();
+    let lam_max = values.iter().fold(0.0f64, |m, &x| m.max(x.abs()));
+    let zero_tol = opts.zero_tolerance * lam_max.max(f64::MIN_POSITIVE);
     // Unstable equilibrium: a clearly negative eigenvalue.
-    let lam0 = eig.eigenvalues[order[0]];
+    let lam0 = values[0];
     if lam0 < -zero_tol {
         let phi = shapes.column(0).into_owned();
         return Err(ModalError::Unstable {
@@ -190,14 +254,12 @@ pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalE
         mean[d] = gamma.column(d).iter().map(|g| g.abs()).sum::<f64>() / n as f64;
     }
     let mut out = Vec::with_capacity(n);
-    for (c, &i) in order.iter().enumerate() {
-        let lam = eig.eigenvalues[i];
+    for (c, &lam) in values.iter().enumerate() {
         let rigid = lam.abs() <= zero_tol;
         let omega = lam.max(0.0).sqrt();
         let phi = shapes.column(c).into_owned();
-        let cphi = &lin.c * &phi;
         let damping_ratio = if omega > 0.0 {
-            phi.dot(&cphi) / (2.0 * omega)
+            modal_damping(lin, coordinate_shapes.as_ref(), &phi, c) / (2.0 * omega)
         } else {
             0.0
         };
@@ -222,14 +284,34 @@ pub fn modes_with(lin: &LinearModel, opts: &ModeOptions) -> Result<Modes, ModalE
             eff_mass_fraction: eff,
             relevant_in: relevant,
             rigid,
+            coordinate_shape: coordinate_shapes
+                .as_ref()
+                .map(|s| s.column(c).iter().copied().collect()),
         });
     }
     Ok(Modes {
         modes: out,
         shapes,
+        coordinate_shapes,
         total_mass: total,
         reference_point: reference,
     })
+}
+
+/// φᵀCφ of mode `c`, in joint coordinates for a jointed model.
+fn modal_damping(
+    lin: &LinearModel,
+    coordinate_shapes: Option<&DMatrix<f64>>,
+    phi: &DVector<f64>,
+    c: usize,
+) -> f64 {
+    match (&lin.reduction, coordinate_shapes) {
+        (Some(red), Some(s)) => {
+            let p = s.column(c).into_owned();
+            p.dot(&(&red.c * &p))
+        }
+        _ => phi.dot(&(&lin.c * phi)),
+    }
 }
 
 /// Kinetic-energy share of each free coordinate in a mode: φᵢ·(Mφ)ᵢ (sums to 1).
@@ -286,11 +368,15 @@ pub struct DampedMode {
 }
 
 /// Eigenvalues of the first-order system `[[0, I], [−M⁻¹K, −M⁻¹C]]`, one per conjugate pair
-/// (overdamped real pairs are reported with `damped_freq_hz = 0`), sorted by |λ|.
+/// (overdamped real pairs are reported with `damped_freq_hz = 0`), sorted by |λ|. A jointed
+/// model uses its joint-coordinate matrices `M_r`, `K_r`, `C_r`.
 pub fn damped_modes(lin: &LinearModel) -> Result<Vec<DampedMode>, ModalError> {
-    let n = lin.n();
-    let minv = lin
-        .m
+    let (m, k, c) = match &lin.reduction {
+        Some(red) => (&red.m, &red.k, &red.c),
+        None => (&lin.m, &lin.k, &lin.c),
+    };
+    let n = m.nrows();
+    let minv = m
         .clone()
         .cholesky()
         .ok_or_else(|| ModalError::SingularMass {
@@ -302,8 +388,8 @@ pub fn damped_modes(lin: &LinearModel) -> Result<Vec<DampedMode>, ModalError> {
     for i in 0..n {
         a[(i, n + i)] = 1.0;
     }
-    let mk = -(&minv * &lin.k);
-    let mc = -(&minv * &lin.c);
+    let mk = -(&minv * k);
+    let mc = -(&minv * c);
     a.view_mut((n, 0), (n, n)).copy_from(&mk);
     a.view_mut((n, n), (n, n)).copy_from(&mc);
     let ev = a.complex_eigenvalues();

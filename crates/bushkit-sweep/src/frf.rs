@@ -4,8 +4,13 @@
 //! With the base moved by a unit harmonic displacement `x_b = e_j·e^{iωt}` along channel j,
 //! the free coordinates solve `(K − ω²M + iωC)·X = −(K_b + iωC_b)·e_j`. Accelerations are
 //! `−ω²·X` and `−ω²·e_j`, so the acceleration transmissibility is `X` itself (complex).
+//!
+//! A jointed model ([`LinearModel::reduction`]) is solved in its joint coordinates θ,
+//! `(K_r − ω²M_r + iωC_r)·Θ = −(K_b,r + iωC_b,r − ω²M_b,r)·e_j` (dense complex LU; the
+//! `−ω²M_b,r` term is the base carrying the bodies jointed to it), and expanded to the body
+//! coordinates, `X = J·Θ + B·e_j`.
 
-use bushkit_modal::{Axis, LinearModel};
+use bushkit_modal::{Axis, LinearModel, Reduction};
 use nalgebra::{Complex, DMatrix};
 use rayon::prelude::*;
 
@@ -29,8 +34,20 @@ pub struct LinearResponse<'a> {
 }
 
 impl<'a> LinearResponse<'a> {
-    /// Analyse the sparsity of a linear model once.
+    /// Analyse the sparsity of a linear model once (a jointed model is solved dense, in its
+    /// joint coordinates: no ordering).
     pub fn new(lin: &'a LinearModel) -> Self {
+        if let Some(red) = &lin.reduction {
+            let r = red.n();
+            return Self {
+                lin,
+                ordering: Ordering {
+                    perm: (0..r).collect(),
+                    bandwidth: r.saturating_sub(1),
+                },
+                pos: (0..r).collect(),
+            };
+        }
         let ordering = rcm(&[&lin.m, &lin.k, &lin.c]);
         let mut pos = vec![0; lin.n()];
         for (new, &old) in ordering.perm.iter().enumerate() {
@@ -39,7 +56,8 @@ impl<'a> LinearResponse<'a> {
         Self { lin, ordering, pos }
     }
 
-    /// Half-bandwidth of the reordered dynamic stiffness.
+    /// Half-bandwidth of the reordered dynamic stiffness (of the dense joint-coordinate one for a
+    /// jointed model).
     pub fn bandwidth(&self) -> usize {
         self.ordering.bandwidth
     }
@@ -74,10 +92,14 @@ impl<'a> LinearResponse<'a> {
     }
 
     /// Complex free-coordinate response X (n × inputs.len()) to unit base displacements along the
-    /// given base coordinates at one frequency.
+    /// given base coordinates at one frequency (absolute body motion: for a jointed model it
+    /// includes the motion `B·e_j` the base carries).
     pub fn response(&self, freq_hz: f64, base_coords: &[usize]) -> Result<DMatrix<Complex<f64>>, SweepError> {
         check_freq(freq_hz)?;
         let lin = self.lin;
+        if let Some(red) = &lin.reduction {
+            return reduced_response(red, freq_hz, base_coords);
+        }
         let n = lin.n();
         let w = 2.0 * std::f64::consts::PI * freq_hz;
         let entry =
@@ -247,6 +269,39 @@ impl<'a> LinearResponse<'a> {
         let base = b.base.ok_or_else(|| SweepError::NotABase(b.name.clone()))?;
         Ok(base + ch.index())
     }
+}
+
+/// The response of a jointed model: solved in joint coordinates, expanded to body coordinates.
+fn reduced_response(
+    red: &Reduction,
+    freq_hz: f64,
+    base_coords: &[usize],
+) -> Result<DMatrix<Complex<f64>>, SweepError> {
+    let r = red.n();
+    let w = 2.0 * std::f64::consts::PI * freq_hz;
+    let a = DMatrix::from_fn(r, r, |i, j| {
+        Complex::new(red.k[(i, j)] - w * w * red.m[(i, j)], w * red.c[(i, j)])
+    });
+    let b = DMatrix::from_fn(r, base_coords.len(), |i, c| {
+        let col = base_coords[c];
+        -Complex::new(
+            red.k_base[(i, col)] - w * w * red.m_base[(i, col)],
+            w * red.c_base[(i, col)],
+        )
+    });
+    let theta = a.lu().solve(&b).ok_or(SweepError::Singular { freq_hz })?;
+    let n = red.basis.nrows();
+    let mut out = DMatrix::from_element(n, base_coords.len(), Complex::new(0.0, 0.0));
+    for (c, &col) in base_coords.iter().enumerate() {
+        for i in 0..n {
+            let mut x = Complex::new(red.base_basis[(i, col)], 0.0);
+            for k in 0..r {
+                x += theta[(k, c)] * red.basis[(i, k)];
+            }
+            out[(i, c)] = x;
+        }
+    }
+    Ok(out)
 }
 
 pub(crate) fn check_freq(f: f64) -> Result<(), SweepError> {
