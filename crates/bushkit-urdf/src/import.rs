@@ -72,10 +72,11 @@ pub fn import_urdf_str(text: &str, origin: &str) -> Result<Imported, UrdfError> 
     if !is_urdf(root, "robot") {
         return Err(cx.invalid(Some(root), &tag(root), "", "the root element must be <robot>"));
     }
-    let robot = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Urdf {
-        origin: origin.to_owned(),
-        message: e.to_string(),
-    })?;
+    let robot =
+        urdf_rs::read_from_string(&with_urdf_rs_attributes(&doc, text)).map_err(|e| UrdfError::Urdf {
+            origin: origin.to_owned(),
+            message: e.to_string(),
+        })?;
     scan(&mut cx, root);
 
     let tree = Tree::new(&mut cx, root, &robot)?;
@@ -104,6 +105,29 @@ pub fn import_urdf_str(text: &str, origin: &str) -> Result<Imported, UrdfError> 
         colliders,
         warnings: cx.warnings,
     })
+}
+
+/// The text with the attributes urdf-rs requires and Drake does not (`<limit velocity>`,
+/// `<safety_controller k_velocity>`) set to 0 where missing. bushkit reads limits itself (from
+/// the original text) and never reads these two values, so nothing changes but the parse.
+fn with_urdf_rs_attributes(doc: &roxmltree::Document<'_>, text: &str) -> String {
+    let mut inserts: Vec<(usize, &str)> = Vec::new();
+    for j in doc.root_element().children().filter(|n| is_urdf(*n, "joint")) {
+        for (element, attribute) in [("limit", "velocity"), ("safety_controller", "k_velocity")] {
+            for c in j.children().filter(|c| is_urdf(*c, element)) {
+                if c.attribute(attribute).is_none() {
+                    let at = c.range().start + 1 + c.tag_name().name().len();
+                    inserts.push((at, attribute));
+                }
+            }
+        }
+    }
+    let mut out = text.to_owned();
+    inserts.sort_by_key(|(at, _)| std::cmp::Reverse(*at));
+    for (at, attribute) in inserts {
+        out.insert_str(at, &format!(" {attribute}=\"0\""));
+    }
+    out
 }
 
 /// Mass properties of a link with mass, in the link frame.

@@ -1,6 +1,6 @@
 //! # bushkit-urdf
 //!
-//! URDF in, URDF and SDFormat out, with Drake's extensions for compliant elements:
+//! URDF and SDFormat in, URDF and SDFormat out, with Drake's extensions for compliant elements:
 //! `<frame>`, `<drake:linear_bushing_rpy>` and `<drake:linear_spring_damper>`.
 //!
 //! ```no_run
@@ -11,21 +11,36 @@
 //! }
 //! let (mut world, handles) = imported.build()?; // bodies, bushings, springs, rapier joints
 //! let sdf = bushkit_urdf::export_sdf(&imported.model)?; // for Drake, with the poses kept
-//! # let _ = (&mut world, handles, sdf);
+//! let again = bushkit_urdf::import_sdf_str(&sdf, "arm.sdf")?;
+//! # let _ = (&mut world, handles, again);
 //! # Ok(()) }
 //! ```
 //!
-//! * **Import** ([`import_urdf_str`], [`import_urdf_file`]): links with an `<inertial>` become
+//! * **URDF import** ([`import_urdf_str`], [`import_urdf_file`]), accepting what Drake's parser
+//!   accepts: `world` is the ground whether declared or not; links with an `<inertial>` become
 //!   bodies (mass, COM at the inertial origin, tensor rotated into the link axes), posed by the
-//!   joint tree at zero joint values; `floating` joints leave them free; `fixed`, `revolute`,
-//!   `continuous`, `prismatic` joints become the model's [`ModelJoint`]s, built as rapier impulse joints;
-//!   `world`, and a `ground` link welded to it, are the ground; Drake's bushings and springs
-//!   become bushkit's with diagonal K and C in the order (x, y, z, rx, ry, rz) = (force
-//!   stiffness, torque stiffness). Gravity is (0, 0, −9.81) m/s². Everything not read is a
-//!   warning in [`Imported::warnings`].
+//!   joint tree at zero joint values; massless links merge into what they are welded to, a
+//!   massless root is the fixed base (a warning: Drake leaves it free until welded), any other
+//!   massless link is an error saying why; `floating` joints leave bodies free; `fixed`,
+//!   `revolute`, `continuous`, `prismatic` joints become the model's [`ModelJoint`]s with their
+//!   limits and `<dynamics damping>` (friction is a warning); an undeclared `drake:` prefix is
+//!   read as Drake's namespace (a warning); Drake's bushings and springs become bushkit's with
+//!   diagonal K and C in the order (x, y, z, rx, ry, rz) = (force stiffness, torque stiffness).
+//!   Gravity is (0, 0, −9.81) m/s². Everything not read (`mimic`, `safety_controller`,
+//!   `calibration`, `<transmission>`, …) is a warning in [`Imported::warnings`].
+//! * **SDFormat import** ([`import_sdf_str`], [`import_sdf_file`]), 1.6–1.10 as Drake reads
+//!   it: one `<model>` with posed links (`relative_to` through links, joints and frames),
+//!   joints with their frames, axes (`expressed_in`), limits, damping and springs
+//!   (`<spring_stiffness>`, `<spring_reference>`), `<frame>`s, `<static>`, collision shapes, and
+//!   Drake's bushings.
+//! * Both importers check the joints with [`bushkit_model::Model::validate_joints`] (loops,
+//!   zero axes, lower > upper, springs on fixed or ball joints, a joint between a body and
+//!   itself, …): errors name the joint and its `file:line:col`.
 //! * **Export** ([`export_urdf`], [`export_sdf`]): a [`bushkit_model::Model`] as links on
 //!   its joints (free bodies on floating joints) (URDF) or posed links (SDFormat 1.9, which Drake loads with the poses;
-//!   Drake's URDF parser drops floating-joint origins).
+//!   Drake's URDF parser drops floating-joint origins). Joint damping is written to both,
+//!   joint springs and joint frames away from the child link only to SDFormat (URDF export
+//!   refuses them, naming the joint).
 //!
 //! ## Drake's bushing and bushkit's
 //!
