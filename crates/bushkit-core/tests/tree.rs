@@ -646,3 +646,116 @@ fn from_world_orders_and_labels_the_coordinates() {
     assert_eq!(tree.coordinates()[5].body, free);
     let _ = finger;
 }
+
+/// Checks the Jacobian, the anchor Jacobian and the derivative (random `w`) of `rig` against
+/// central differences of `advance` and of rigid anchor motions, as the tests above do for the
+/// small rig; `anchored` lists each anchor (in handle order) with the bodies it carries. Returns the
+/// worst errors (Jacobian, relative derivative).
+fn check_against_finite_differences(
+    rig: &mut Rig,
+    tree: &JointTree,
+    anchored: &[(RigidBodyHandle, Vec<RigidBodyHandle>)],
+) -> (f64, f64) {
+    let n = tree.coordinates().len();
+    let na = tree.anchors().len();
+    assert_eq!(na, anchored.len());
+    let nb = tree.bodies().len();
+    let h = 1e-5;
+    let f = Rig::state_fn(&rig.states);
+    let j = tree.jacobian(&f);
+    let ja = tree.anchor_jacobian(&f);
+    let w = DVector::from_fn(6 * nb, |_, _| rig.rng.next() * 10.0);
+    let hmat = tree.jacobian_derivative(&f, &w);
+    let scale = hmat.amax();
+    let (mut worst_j, mut worst_h) = (0.0f64, 0.0f64);
+    for k in 0..n + 6 * na {
+        let (plus, minus) = if k < n {
+            (
+                advanced(tree, &rig.states, &unit(n, k, h)),
+                advanced(tree, &rig.states, &unit(n, k, -h)),
+            )
+        } else {
+            let (anchor, moved) = &anchored[(k - n) / 6];
+            assert_eq!(tree.anchors()[(k - n) / 6], *anchor);
+            let mut d = [0.0; 6];
+            d[(k - n) % 6] = h;
+            let dx = Vector::new(d[0], d[1], d[2]);
+            let dphi = Vector::new(d[3], d[4], d[5]);
+            (
+                move_rigidly(&rig.states, *anchor, moved, dx, dphi),
+                move_rigidly(&rig.states, *anchor, moved, -dx, -dphi),
+            )
+        };
+        let column = if k < n {
+            j.column(k).into_owned()
+        } else {
+            ja.column(k - n).into_owned()
+        };
+        let ej = (fd_twists(tree, &plus, &minus, h) - column).amax();
+        assert!(ej < 1e-7, "column {k}: |J − FD| = {ej:.3e}");
+        worst_j = worst_j.max(ej);
+        let fd = (generalized_force(tree, &plus, &w) - generalized_force(tree, &minus, &w)) / (2.0 * h);
+        let eh = (&fd - hmat.row(k).transpose()).amax() / scale;
+        assert!(eh < 1e-6, "row {k}: relative |H − FD| = {eh:.3e}");
+        worst_h = worst_h.max(eh);
+    }
+    (worst_j, worst_h)
+}
+
+/// A random branching tree of 24 bodies: a subtree of 10 on the fixed ground, one of 8 on a
+/// kinematic body, a free component of 6; joint kinds cycle through revolute, prismatic, ball and
+/// fixed; joints are inserted in random orientation; parents are random earlier bodies (siblings
+/// with deep subtrees). The coordinate count is derived by hand, and the Jacobians and the
+/// derivative match finite differences as for the small rig.
+#[test]
+fn a_random_branching_tree_matches_finite_differences() {
+    let mut rig = Rig::new(2024);
+    let ground = rig.body("ground", RigidBodyBuilder::fixed());
+    let kin = rig.body("kin", RigidBodyBuilder::kinematic_position_based());
+    let b: Vec<RigidBodyHandle> = (0..24).map(|i| rig.dynamic(&format!("b{i}"))).collect();
+    let masks = [
+        JointAxesMask::LOCKED_REVOLUTE_AXES,
+        JointAxesMask::LOCKED_PRISMATIC_AXES,
+        JointAxesMask::LOCKED_SPHERICAL_AXES,
+        JointAxesMask::LOCKED_FIXED_AXES,
+    ];
+    let dofs = [1, 1, 3, 0];
+    let mut expected = 6; // the free root
+    let mut children: HashMap<RigidBodyHandle, usize> = HashMap::new();
+    for i in 0..24 {
+        let (lo, base) = match i {
+            0..10 => (0, Some(ground)),
+            10..18 => (10, Some(kin)),
+            _ => (18, None),
+        };
+        let parent = if i == lo {
+            match base {
+                Some(base) => base,
+                None => continue,
+            }
+        } else {
+            let u = 0.5 * (rig.rng.next() + 1.0);
+            b[lo + ((u * (i - lo) as f64) as usize).min(i - lo - 1)]
+        };
+        *children.entry(parent).or_insert(0) += 1;
+        let kind = i % 4;
+        expected += dofs[kind];
+        if rig.rng.next() > 0.0 {
+            rig.joint(parent, b[i], masks[kind]);
+        } else {
+            rig.joint(b[i], parent, masks[kind]);
+        }
+    }
+    assert!(
+        children.values().filter(|c| **c >= 2).count() >= 3,
+        "the tree branches"
+    );
+    let tree = rig.tree().expect("a tree");
+    assert_eq!(tree.coordinates().len(), expected);
+    assert_eq!(tree.anchors(), &[ground, kin]);
+    let anchored = [(ground, b[..10].to_vec()), (kin, b[10..18].to_vec())];
+    let (ej, eh) = check_against_finite_differences(&mut rig, &tree, &anchored);
+    println!(
+        "random tree ({expected} coordinates): jacobian worst {ej:.2e}, derivative worst relative {eh:.2e}"
+    );
+}

@@ -114,15 +114,16 @@ fn zeroed(out: &mut DMatrix<f64>, rows: usize, cols: usize) {
     }
 }
 
+/// Column `col` of `out` as a slice (the matrix is column-major).
 #[inline]
-fn write_twist(out: &mut DMatrix<f64>, b: usize, col: usize, lin: Vector, ang: Vector) {
-    let r = 6 * b;
-    out[(r, col)] = lin.x;
-    out[(r + 1, col)] = lin.y;
-    out[(r + 2, col)] = lin.z;
-    out[(r + 3, col)] = ang.x;
-    out[(r + 4, col)] = ang.y;
-    out[(r + 5, col)] = ang.z;
+fn column_slice(out: &mut DMatrix<f64>, col: usize) -> &mut [f64] {
+    let rows = out.nrows();
+    &mut out.as_mut_slice()[col * rows..(col + 1) * rows]
+}
+
+#[inline]
+fn write_twist(column: &mut [f64], b: usize, lin: Vector, ang: Vector) {
+    column[6 * b..6 * b + 6].copy_from_slice(&[lin.x, lin.y, lin.z, ang.x, ang.y, ang.z]);
 }
 
 pub(super) fn jacobian_into(
@@ -134,8 +135,9 @@ pub(super) fn jacobian_into(
     let s = States::read(tree, states);
     for (k, info) in tree.info.iter().enumerate() {
         let tw = coordinate_twist(tree, k, &s);
+        let column = column_slice(out, k);
         for &b in &tree.preorder[info.range.0..info.range.1] {
-            write_twist(out, b, k, tw.velocity(s.com[b]), tw.omega);
+            write_twist(column, b, tw.velocity(s.com[b]), tw.omega);
         }
     }
 }
@@ -151,10 +153,11 @@ pub(super) fn anchor_jacobian_into(
         let ca = s.anchors[a].world_com();
         for axis in 0..6 {
             let tw = Twist::body_axis(axis, ca);
+            let column = column_slice(out, 6 * a + axis);
             for &c in comps {
                 let (lo, hi) = tree.components[c].range;
                 for &b in &tree.preorder[lo..hi] {
-                    write_twist(out, b, 6 * a + axis, tw.velocity(s.com[b]), tw.omega);
+                    write_twist(column, b, tw.velocity(s.com[b]), tw.omega);
                 }
             }
         }
