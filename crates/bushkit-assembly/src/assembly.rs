@@ -225,8 +225,21 @@ impl Assembly {
     /// [`AssemblyFile::from_model`]).
     ///
     /// # Errors
-    /// As [`Model::from_world`].
+    /// As [`Model::from_world`]; and a world with joints, naming the first: a world does not
+    /// give its joints back (rapier keeps them as constraints), so they would be lost. Write
+    /// [`Model::updated_from_world`] of the model the world was built from instead.
     pub fn from_world(world: &World, handles: &Handles) -> Result<AssemblyFile, AssemblyError> {
+        if let Some((name, _)) = handles.joints.first() {
+            return Err(AssemblyError::message(
+                "world",
+                format!(
+                    "joint `{name}`: a world does not give its joints back ({} joints), they would be \
+                     lost; write `Model::updated_from_world` of the model it was built from with \
+                     `AssemblyFile::from_model`",
+                    handles.joints.len()
+                ),
+            ));
+        }
         AssemblyFile::from_model(&Model::from_world(world, handles)?)
     }
 }

@@ -629,3 +629,23 @@ fn joint_limits_count_from_the_files_pose() {
         "smallest angle {min} rad, expected 0.05"
     );
 }
+
+#[test]
+fn a_world_with_joints_is_not_flattened_without_them() {
+    let a = load(ARM);
+    let built = a.build().unwrap_or_else(|e| panic!("{e}"));
+    let e = Assembly::from_world(&built.world, &built.handles)
+        .expect_err("joints would be lost")
+        .to_string();
+    assert!(
+        e.starts_with("world: error: joint `mount`: a world does not give its joints back (5 joints)"),
+        "{e}"
+    );
+    // The template route keeps them: the world's state with the model's joints.
+    let m = a
+        .model()
+        .updated_from_world(&built.world, &built.handles)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let flat = AssemblyFile::from_model(&m).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(flat.joints.len(), 5);
+}
