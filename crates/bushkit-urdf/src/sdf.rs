@@ -665,9 +665,14 @@ impl<'a, 'i> Sdf<'a, 'i> {
                 }
                 _ => {
                     let t = tag(n);
+                    let free = if is_drake(n, "joint") {
+                        " (its child link is left free)"
+                    } else {
+                        ""
+                    };
                     cx.warn(
                         n,
-                        format!("<{t}> in <model> `{name}` is not supported and is ignored"),
+                        format!("<{t}> in <model> `{name}` is not supported and is ignored{free}"),
                     );
                 }
             }

@@ -166,3 +166,133 @@ fn drakes_bushing_test_model_imports_with_drakes_expectations() {
     let (world, _) = imp.build().expect("builds");
     assert_eq!(world.bushings.len(), 1);
 }
+
+#[test]
+fn drakes_cart_pole_sdf_imports_with_its_joint_frames() {
+    let imp = bushkit_urdf::import_sdf_file(path("cart_pole.sdf")).expect("cart-pole imports");
+    let m = &imp.model;
+    assert_eq!(m.bodies.len(), 2);
+    assert_eq!(
+        (
+            m.body("Cart").expect("cart").mass,
+            m.body("Pole").expect("pole").mass
+        ),
+        (10.0, 1.0)
+    );
+    assert_eq!(
+        m.body("Pole").expect("pole").assembly_from_body.translation,
+        [0.0, 0.0, -0.5]
+    );
+    let slider = m.joint("CartSlider").expect("slider");
+    assert_eq!(
+        (slider.parent.as_str(), slider.kind),
+        (
+            "ground",
+            JointKind::Prismatic {
+                axis: [1.0, 0.0, 0.0],
+                limits: None
+            }
+        )
+    );
+    // The pin's frame is 0.5 m above the pole's origin, i.e. at the cart's origin.
+    let pin = m.joint("PolePin").expect("pin");
+    assert_eq!(
+        pin.kind,
+        JointKind::Revolute {
+            axis: [0.0, -1.0, 0.0],
+            limits: None
+        }
+    );
+    assert_eq!(pin.parent_from_joint.translation, [0.0, 0.0, 0.0]);
+    assert_eq!(pin.child_from_joint.translation, [0.0, 0.0, 0.5]);
+    // The cart's first visual is its shape: the box of size (0.24, 0.12, 0.12).
+    assert_eq!(
+        m.body("Cart").expect("cart").shape,
+        Some(bushkit_model::ModelShape::Cuboid {
+            half_extents: [0.12, 0.06, 0.06]
+        })
+    );
+    let (world, _) = imp.build().expect("builds");
+    assert_eq!(world.physics.impulse_joints.len(), 2);
+}
+
+/// Drake's four-bar with the bushing its example adds in code, written as Drake's SDFormat tag.
+fn four_bar_with(extra: &str) -> String {
+    let text = std::fs::read_to_string(path("four_bar.sdf")).expect("read");
+    text.replace("  </model>", &format!("{extra}\n  </model>"))
+}
+
+#[test]
+fn drakes_four_bar_sdf_imports_and_its_loop_closes_with_a_bushing() {
+    let bushing = r#"    <drake:linear_bushing_rpy>
+      <drake:bushing_frameA>Bc_bushing</drake:bushing_frameA>
+      <drake:bushing_frameC>Cb_bushing</drake:bushing_frameC>
+      <drake:bushing_torque_stiffness>100 100 0</drake:bushing_torque_stiffness>
+      <drake:bushing_torque_damping>0 0 0</drake:bushing_torque_damping>
+      <drake:bushing_force_stiffness>30000 30000 30000</drake:bushing_force_stiffness>
+      <drake:bushing_force_damping>1500 1500 1500</drake:bushing_force_damping>
+    </drake:linear_bushing_rpy>"#;
+    let imp = bushkit_urdf::import_sdf_str(&four_bar_with(bushing), "four_bar.sdf").expect("imports");
+    let m = &imp.model;
+    // Poses: A at the origin, B 4 m along A's x and 0.1 in y, C at (−2, 0.2, 0).
+    assert_eq!(
+        m.body("A").expect("A").assembly_from_body.translation,
+        [0.0, 0.0, 0.0]
+    );
+    assert_eq!(
+        m.body("B").expect("B").assembly_from_body.translation,
+        [4.0, 0.1, 0.0]
+    );
+    assert_eq!(
+        m.body("C").expect("C").assembly_from_body.translation,
+        [-2.0, 0.2, 0.0]
+    );
+    // Three revolute joints about y (use_parent_model_frame: the model's y, which is J's y).
+    assert_eq!(m.joints.len(), 3);
+    for j in &m.joints {
+        assert_eq!(
+            j.kind,
+            JointKind::Revolute {
+                axis: [0.0, 1.0, 0.0],
+                limits: None
+            },
+            "{}",
+            j.name
+        );
+    }
+    // The bushing's frames: 4 m along x of B and of C, rotated −1.57079632679 rad about x.
+    let b = &m.bushings[0];
+    assert_eq!((b.body_a.as_str(), b.body_c.as_str()), ("B", "C"));
+    let expected = rapier3d_f64::glamx::glam::DQuat::from_rotation_x(-1.57079632679);
+    for p in [&b.body_a_from_frame_a, &b.body_c_from_frame_c] {
+        assert_eq!(p.translation, [4.0, 0.0, 0.0]);
+        assert!(p.to_pose().rotation.angle_between(expected) < 1e-12, "{p:?}");
+    }
+    assert_eq!(b.stiffness[0][0], 30000.0);
+    assert_eq!(b.stiffness[3][3], 100.0);
+    // Drake's <initial_position> is named in a warning (bushkit poses bodies at zero).
+    assert_eq!(
+        imp.warnings
+            .iter()
+            .filter(|w| w.contains("<initial_position>"))
+            .count(),
+        3,
+        "{:#?}",
+        imp.warnings
+    );
+    let (world, _) = imp.build().expect("builds");
+    assert_eq!((world.physics.impulse_joints.len(), world.bushings.len()), (3, 1));
+
+    // A fourth revolute joint instead of the bushing is a loop: an error naming the joints.
+    let joint = r#"    <joint name="joint_BC" type="revolute">
+      <parent>B</parent><child>C</child>
+      <axis><xyz>0 1 0</xyz></axis>
+    </joint>"#;
+    let e = bushkit_urdf::import_sdf_str(&four_bar_with(joint), "four_bar.sdf").expect_err("a loop");
+    let e = e.to_string();
+    assert!(
+        e.contains("joint `joint_BC`: joints `joint_AB`, `joint_WA`, `joint_WC`, `joint_BC` form a loop through the ground"),
+        "{e}"
+    );
+    assert!(e.contains("bushing"), "{e}");
+}
