@@ -48,8 +48,9 @@ use rapier3d_f64::math::Vector;
 use super::{SetsKey, World, diverged, name_of};
 #[cfg(doc)]
 use crate::element::ForceElement;
-use crate::element::{BodyState, Matrix12};
+use crate::element::{BodyState, DifferentiableElement, GenericState, Matrix12, PairJacobians};
 use crate::error::CoreError;
+use crate::math::{Dual, M3, V3};
 use crate::tree::JointTree;
 
 #[cfg(doc)]
@@ -489,6 +490,191 @@ impl Band {
     }
 }
 
+/// `h` and the trapezoid's factors `h/2`, `h²/4`, `h²/2`.
+struct Coefficients {
+    h: f64,
+    h2: f64,
+    h4: f64,
+    hh2: f64,
+}
+
+/// The ends of element `ei` (`None` if neither is a dynamic body) and its two states.
+fn element_states(imp: &Implicit, ei: usize) -> (Option<[End; 2]>, BodyState, BodyState) {
+    let ends = imp.ends[ei];
+    let state = |end: End| match end {
+        End::World => BodyState::WORLD,
+        End::Dynamic(i) => imp.states[i],
+        End::Base(k) => imp.base_states[k],
+    };
+    let (sa, sb) = (state(ends[0]), state(ends[1]));
+    let dynamic = ends.iter().any(|x| matches!(x, End::Dynamic(_)));
+    (dynamic.then_some(ends), sa, sb)
+}
+
+/// Add element `ei` (wrench `w` at `t_n`, Jacobians `jac`) to the right-hand side
+/// `h·F_n + (h²/2)·D·v_n + (h/2)·(D_b·Δx_b + E_b·Δv_b)` and store its matrix `−(h/2)·E − (h²/4)·D`.
+fn add_element(
+    imp: &mut Implicit,
+    ei: usize,
+    ends: [End; 2],
+    w: &[f64; 12],
+    jac: &PairJacobians,
+    k: &Coefficients,
+    name: &str,
+    t: f64,
+) -> Result<(), CoreError> {
+    if !w.iter().sum::<f64>().is_finite() {
+        return Err(CoreError::NonFiniteForce {
+            element: name.to_string(),
+            time: t,
+        });
+    }
+    let (jq, jv) = (&jac.d_position, &jac.d_velocity);
+    // Per column: the velocity it multiplies in (h²/2)·D·v_n, or the base motion.
+    let mut vel = [0.0; 12];
+    let mut base = [0.0; 24];
+    let mut has_base = false;
+    for (q, end) in ends.iter().enumerate() {
+        match *end {
+            End::Dynamic(i) => vel[6 * q..6 * q + 6].copy_from_slice(&twist(&imp.states[i])),
+            End::Base(b) => {
+                let m = &imp.base_motion[b];
+                base[6 * q..6 * q + 6].copy_from_slice(&m[0..6]);
+                base[12 + 6 * q..12 + 6 * q + 6].copy_from_slice(&m[6..12]);
+                has_base = true;
+            }
+            End::World => {}
+        }
+    }
+    for r in 0..12 {
+        let Some(row) = dyn_row(ends[r / 6], r % 6) else {
+            continue;
+        };
+        let mut s = k.h * w[r];
+        for c in 0..12 {
+            s += k.hh2 * jq[(r, c)] * vel[c];
+        }
+        if has_base {
+            for c in 0..12 {
+                s += k.h2 * (jq[(r, c)] * base[c] + jv[(r, c)] * base[12 + c]);
+            }
+        }
+        imp.rhs[row] += s;
+    }
+    imp.element_matrix[ei] = -(jv * k.h2) - jq * k.h4;
+    Ok(())
+}
+
+/// A state whose tangent coordinates are seeded as dual directions 0..6 (position, rotation)
+/// and rates as 6..12 (velocity, angular velocity), like [`GenericState::seeded`] with 12
+/// directions.
+fn seeded12(s: &BodyState) -> GenericState<Dual<12>> {
+    let mut g = GenericState::<Dual<12>>::from_state(s);
+    for i in 0..3 {
+        g.com.0[i].d[i] = 1.0;
+        g.linvel.0[i].d[6 + i] = 1.0;
+        g.angvel.0[i].d[9 + i] = 1.0;
+    }
+    let r0 = M3::<f64>::from_quat(s.world_from_body.rotation);
+    for k in 0..3 {
+        let mut e = V3::<f64>::zero();
+        e.0[k] = 1.0;
+        let dr = M3::skew(&e).mul_m(&r0);
+        for i in 0..3 {
+            for j in 0..3 {
+                g.rot.0[i][j].d[3 + k] = dr.0[i][j];
+            }
+        }
+    }
+    g
+}
+
+/// `[v]×`, the matrix of `x ↦ v × x`.
+fn skew(v: Vector) -> nalgebra::Matrix3<f64> {
+    nalgebra::Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// The wrench and exact Jacobians of an element whose wrench depends only on the relative pose
+/// and relative velocity of its two bodies (bushings, point springs), from 12 dual directions.
+///
+/// One body is seeded (`b`, or `a` when `b` is the world frame); the other body's columns follow
+/// from the invariance under rigid motions of both. With `r = c_s − c_o` from the other body's
+/// centre of mass to the seeded body's, and `W` the wrench (blocks `w_k`, world axes):
+///
+/// * a common translation changes nothing: `J_o,x = −J_s,x`;
+/// * a common rigid velocity leaves the deflection rate at zero: `J_o,v = −J_s,v` and
+///   `J_o,ω = −J_s,ω + J_s,v·[r]×`;
+/// * a common small rotation `δφ` about `c_o` moves the seeded body by `δφ × r` and rotates
+///   every force and torque, `W(R·x, R·v) = R·W(x, v)`; the velocities stay put in world axes,
+///   so `J_o,φ = −[w_k]× − J_s,φ + J_s,x·[r]× + Σ_β (J_v,β·[v_β]× + J_ω,β·[ω_β]×)` over both
+///   bodies β.
+fn objective_jacobians<E: DifferentiableElement>(
+    e: &E,
+    a: &BodyState,
+    b: &BodyState,
+    ends: [End; 2],
+) -> ([f64; 12], PairJacobians) {
+    let seed_b = ends[1] != End::World;
+    let w = if seed_b {
+        e.generic_wrench(&GenericState::from_state(a), &seeded12(b))
+    } else {
+        e.generic_wrench(&seeded12(a), &GenericState::from_state(b))
+    };
+    let (s_off, o_off) = if seed_b { (6, 0) } else { (0, 6) };
+    let mut jq = Matrix12::zeros();
+    let mut jv = Matrix12::zeros();
+    let mut wr = [0.0; 12];
+    for (blk, x) in w.iter().enumerate() {
+        for i in 0..3 {
+            let row = 3 * blk + i;
+            wr[row] = x.0[i].v;
+            for c in 0..6 {
+                jq[(row, s_off + c)] = x.0[i].d[c];
+                jv[(row, s_off + c)] = x.0[i].d[6 + c];
+            }
+        }
+    }
+    let other = if seed_b { ends[0] } else { ends[1] };
+    if other != End::World {
+        let (cs, co) = if seed_b {
+            (b.world_com(), a.world_com())
+        } else {
+            (a.world_com(), b.world_com())
+        };
+        let rx = skew(cs - co);
+        // Velocity columns first: the rotation identity needs all of them.
+        for blk in 0..4 {
+            let sv = jv.fixed_view::<3, 3>(3 * blk, s_off).into_owned();
+            let sw = jv.fixed_view::<3, 3>(3 * blk, s_off + 3).into_owned();
+            jv.fixed_view_mut::<3, 3>(3 * blk, o_off).copy_from(&(-sv));
+            jv.fixed_view_mut::<3, 3>(3 * blk, o_off + 3)
+                .copy_from(&(-sw + sv * rx));
+        }
+        // Velocities are held in world axes while the configuration rotates: the wrench of the
+        // rotated configuration with the unrotated velocities is R·W(x, Rᵀv), hence the
+        // velocity terms J_v·[v]× of both bodies.
+        let vel_skews = [skew(a.linvel), skew(a.angvel), skew(b.linvel), skew(b.angvel)];
+        for blk in 0..4 {
+            let wk = Vector::new(wr[3 * blk], wr[3 * blk + 1], wr[3 * blk + 2]);
+            let sx = jq.fixed_view::<3, 3>(3 * blk, s_off).into_owned();
+            let sphi = jq.fixed_view::<3, 3>(3 * blk, s_off + 3).into_owned();
+            let mut rot = -skew(wk) - sphi + sx * rx;
+            for (q, vs) in vel_skews.iter().enumerate() {
+                rot += jv.fixed_view::<3, 3>(3 * blk, 3 * q) * vs;
+            }
+            jq.fixed_view_mut::<3, 3>(3 * blk, o_off).copy_from(&(-sx));
+            jq.fixed_view_mut::<3, 3>(3 * blk, o_off + 3).copy_from(&rot);
+        }
+    }
+    (
+        wr,
+        PairJacobians {
+            d_position: jq,
+            d_velocity: jv,
+        },
+    )
+}
+
 /// The body-coordinate row of element row `r` (0..12) at end `end`, if that end is dynamic.
 #[inline]
 fn dyn_row(end: End, r: usize) -> Option<usize> {
@@ -590,59 +776,40 @@ impl World {
             let r = &mut imp.rhs[6 * i..6 * i + 6];
             r.copy_from_slice(&[h * f.x, h * f.y, h * f.z, 0.0, 0.0, 0.0]);
         }
-        let (h2, h4, hh2) = (0.5 * h, 0.25 * h * h, 0.5 * h * h);
-        for (ei, e) in self.elements().enumerate() {
-            let ends = imp.ends[ei];
-            if !ends.iter().any(|x| matches!(x, End::Dynamic(_))) {
-                continue;
+        let coefficients = Coefficients {
+            h,
+            h2: 0.5 * h,
+            h4: 0.25 * h * h,
+            hh2: 0.5 * h * h,
+        };
+        // Bushings and springs depend only on the relative pose and velocity of their bodies:
+        // 12 dual directions and the rigid-motion identities give their exact Jacobians.
+        // Custom elements give theirs.
+        let mut ei = 0;
+        for (_, e) in self.bushings.iter() {
+            let (ends, sa, sb) = element_states(imp, ei);
+            if let Some(ends) = ends {
+                let (w, jac) = objective_jacobians(e, &sa, &sb, ends);
+                add_element(imp, ei, ends, &w, &jac, &coefficients, e.name(), t)?;
             }
-            let state = |end: End| match end {
-                End::World => BodyState::WORLD,
-                End::Dynamic(i) => imp.states[i],
-                End::Base(k) => imp.base_states[k],
-            };
-            let (sa, sb) = (state(ends[0]), state(ends[1]));
-            let w = e.wrench(&sa, &sb).to_array();
-            if !w.iter().sum::<f64>().is_finite() {
-                return Err(CoreError::NonFiniteForce {
-                    element: e.name().to_string(),
-                    time: t,
-                });
+            ei += 1;
+        }
+        for (_, e) in self.springs.iter() {
+            let (ends, sa, sb) = element_states(imp, ei);
+            if let Some(ends) = ends {
+                let (w, jac) = objective_jacobians(e, &sa, &sb, ends);
+                add_element(imp, ei, ends, &w, &jac, &coefficients, e.name(), t)?;
             }
-            let jac = e.jacobians(&sa, &sb);
-            let (jq, jv) = (&jac.d_position, &jac.d_velocity);
-            // Per column: the velocity it multiplies in (h²/2)·D·v_n, or the base motion.
-            let mut vel = [0.0; 12];
-            let mut base = [0.0; 24];
-            let mut has_base = false;
-            for (k, end) in ends.iter().enumerate() {
-                match *end {
-                    End::Dynamic(i) => vel[6 * k..6 * k + 6].copy_from_slice(&twist(&imp.states[i])),
-                    End::Base(b) => {
-                        let m = &imp.base_motion[b];
-                        base[6 * k..6 * k + 6].copy_from_slice(&m[0..6]);
-                        base[12 + 6 * k..12 + 6 * k + 6].copy_from_slice(&m[6..12]);
-                        has_base = true;
-                    }
-                    End::World => {}
-                }
+            ei += 1;
+        }
+        for (_, e) in self.custom.iter() {
+            let (ends, sa, sb) = element_states(imp, ei);
+            if let Some(ends) = ends {
+                let w = e.wrench(&sa, &sb).to_array();
+                let jac = e.jacobians(&sa, &sb);
+                add_element(imp, ei, ends, &w, &jac, &coefficients, e.name(), t)?;
             }
-            for r in 0..12 {
-                let Some(row) = dyn_row(ends[r / 6], r % 6) else {
-                    continue;
-                };
-                let mut s = h * w[r];
-                for c in 0..12 {
-                    s += hh2 * jq[(r, c)] * vel[c];
-                }
-                if has_base {
-                    for c in 0..12 {
-                        s += h2 * (jq[(r, c)] * base[c] + jv[(r, c)] * base[12 + c]);
-                    }
-                }
-                imp.rhs[row] += s;
-            }
-            imp.element_matrix[ei] = -(jv * h2) - jq * h4;
+            ei += 1;
         }
         self.solve_implicit(imp, h)?;
         self.finish_implicit(imp, h)
@@ -972,6 +1139,130 @@ fn lu_solve(a: &DMatrix<f64>, piv: &[usize], b: &mut DVector<f64>) {
         let bj = b[j];
         for i in 0..j {
             b[i] -= a[(i, j)] * bj;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bushing::BushingBuilder;
+    use crate::element::jacobians_by_dual;
+    use crate::math::perturb_pose;
+    use crate::spring::LinearSpringBuilder;
+    use nalgebra::Matrix6;
+    use rapier3d_f64::dynamics::RigidBodyHandle;
+    use rapier3d_f64::math::Pose;
+
+    fn state(x: [f64; 3], phi: [f64; 3], com: [f64; 3], v: [f64; 3], w: [f64; 3]) -> BodyState {
+        let pose = perturb_pose(
+            &Pose::from_translation(Vector::from_array(x)),
+            Vector::ZERO,
+            Vector::ZERO,
+            Vector::from_array(phi),
+        );
+        BodyState {
+            world_from_body: pose,
+            local_com: Vector::from_array(com),
+            linvel: Vector::from_array(v),
+            angvel: Vector::from_array(w),
+        }
+    }
+
+    fn compare(name: &str, ours: &PairJacobians, dual: &PairJacobians, cols: std::ops::Range<usize>) {
+        let scale = dual.d_position.abs().max().max(dual.d_velocity.abs().max());
+        for r in 0..12 {
+            for c in cols.clone() {
+                for (x, y, what) in [
+                    (ours.d_position[(r, c)], dual.d_position[(r, c)], "∂W/∂q"),
+                    (ours.d_velocity[(r, c)], dual.d_velocity[(r, c)], "∂W/∂q̇"),
+                ] {
+                    assert!(
+                        (x - y).abs() <= 1e-12 * scale,
+                        "{name} {what} ({r}, {c}): {x} vs 24-direction dual {y}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The 12-direction Jacobians with the rigid-motion identities equal the 24-direction dual
+    /// Jacobians of `jacobians_by_dual` for a deflected, moving bushing (full K and C, frame
+    /// rotations, offset centres of mass) and a stretched, moving spring, both with two bodies,
+    /// and with the world as either end.
+    #[test]
+    fn objective_jacobians_equal_the_full_dual_jacobians() {
+        let h1 = RigidBodyHandle::from_raw_parts(1, 0);
+        let h2 = RigidBodyHandle::from_raw_parts(2, 0);
+        let a = state(
+            [0.1, -0.2, 0.3],
+            [0.2, -0.1, 0.3],
+            [0.01, 0.02, -0.03],
+            [0.3, -0.4, 0.5],
+            [1.0, -2.0, 0.5],
+        );
+        let b = state(
+            [0.15, 0.1, 0.25],
+            [-0.3, 0.25, 0.1],
+            [-0.02, 0.0, 0.04],
+            [-0.2, 0.1, 0.7],
+            [-0.5, 1.5, 2.0],
+        );
+        let mut k = Matrix6::from_fn(|i, j| {
+            if i == j {
+                1e4 * (1.0 + i as f64)
+            } else {
+                300.0 / (1.0 + (i + j) as f64)
+            }
+        });
+        k[(5, 0)] = 120.0;
+        k[(0, 5)] = 120.0;
+        let c = k * 1e-3;
+        for (ha, hb, sa, sb, cols) in [
+            (Some(h1), Some(h2), a, b, 0..12),
+            (None, Some(h2), BodyState::WORLD, b, 6..12),
+            (Some(h1), None, a, BodyState::WORLD, 0..6),
+        ] {
+            let ends = [
+                if ha.is_some() { End::Dynamic(0) } else { End::World },
+                if hb.is_some() { End::Dynamic(1) } else { End::World },
+            ];
+            let bushing = BushingBuilder::new(ha, hb)
+                .name("b")
+                .frame_a(Pose::from_parts(
+                    Vector::new(0.05, 0.0, -0.02),
+                    crate::math::rotation_exp(Vector::new(0.3, 0.1, -0.2)),
+                ))
+                .frame_c(Pose::from_parts(
+                    Vector::new(-0.03, 0.04, 0.0),
+                    crate::math::rotation_exp(Vector::new(-0.1, 0.2, 0.4)),
+                ))
+                .stiffness(k)
+                .damping(c)
+                .build()
+                .expect("bushing");
+            let (w, ours) = objective_jacobians(&bushing, &sa, &sb, ends);
+            let exact = crate::element::wrench_f64(&bushing, &sa, &sb).to_array();
+            for i in 0..12 {
+                assert!((w[i] - exact[i]).abs() <= 1e-12 * exact.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+            }
+            compare(
+                "bushing",
+                &ours,
+                &jacobians_by_dual(&bushing, &sa, &sb),
+                cols.clone(),
+            );
+            let spring = LinearSpringBuilder::new(ha, hb)
+                .name("s")
+                .point_a(Vector::new(0.02, 0.01, 0.0))
+                .point_b(Vector::new(0.0, -0.03, 0.01))
+                .stiffness(5e3)
+                .damping(7.0)
+                .free_length(0.05)
+                .build()
+                .expect("spring");
+            let (_, ours) = objective_jacobians(&spring, &sa, &sb, ends);
+            compare("spring", &ours, &jacobians_by_dual(&spring, &sa, &sb), cols);
         }
     }
 }
