@@ -263,7 +263,10 @@ fn drakes_four_bar_sdf_imports_and_its_loop_closes_with_a_bushing() {
     // The bushing's frames: 4 m along x of B and of C, rotated −1.57079632679 rad about x.
     let b = &m.bushings[0];
     assert_eq!((b.body_a.as_str(), b.body_c.as_str()), ("B", "C"));
-    let expected = rapier3d_f64::glamx::glam::DQuat::from_rotation_x(-1.57079632679);
+    // The file's rounded value, not π/2: the pose must be the file's to 1e-12.
+    #[allow(clippy::approx_constant)]
+    let written = -1.57079632679;
+    let expected = rapier3d_f64::glamx::glam::DQuat::from_rotation_x(written);
     for p in [&b.body_a_from_frame_a, &b.body_c_from_frame_c] {
         assert_eq!(p.translation, [4.0, 0.0, 0.0]);
         assert!(p.to_pose().rotation.angle_between(expected) < 1e-12, "{p:?}");
