@@ -180,7 +180,7 @@ pub fn load_file(path: &Path) -> Result<Loaded> {
             })
         }
         SourceFormat::Urdf => Ok(imported(format, bushkit_urdf::import_urdf_file(path)?)),
-        SourceFormat::Sdf => Ok(imported(format, import_sdf(path)?)),
+        SourceFormat::Sdf => Ok(imported(format, bushkit_urdf::import_sdf_file(path)?)),
     }
 }
 
@@ -192,13 +192,6 @@ fn imported(format: SourceFormat, i: Imported) -> Loaded {
         colliders: i.colliders,
         warnings: i.warnings,
     }
-}
-
-fn import_sdf(path: &Path) -> Result<Imported> {
-    bail!(
-        "{}: SDFormat import is not available in this build of bushkit-urdf yet",
-        path.display()
-    )
 }
 
 /// Where an input enters: the body moved by the base excitation.

@@ -808,11 +808,11 @@ fn simulate_damped_sdof_matches_the_exact_response_and_balances_energy() {
     }
 }
 
-/// A URDF pendulum released horizontally: a quarter period of a 90° swing is
+/// A pendulum (URDF and SDFormat) released horizontally: a quarter period of a 90° swing is
 /// √(L_eq/g)·K(sin 45°), L_eq = I_pivot/(m·L), with K the complete elliptic integral (by the
 /// arithmetic-geometric mean); at the bottom ½·I_pivot·ω² = m·g·L.
 #[test]
-fn simulate_urdf_pendulum_reaches_the_bottom_at_a_quarter_period() {
+fn simulate_urdf_and_sdf_pendulums_reach_the_bottom_at_a_quarter_period() {
     let (m, l, ic) = (1.0_f64, 0.5_f64, 1e-6_f64);
     let i_pivot = m * l * l + ic;
     let k = std::f64::consts::FRAC_1_SQRT_2;
@@ -823,32 +823,34 @@ fn simulate_urdf_pendulum_reaches_the_bottom_at_a_quarter_period() {
     let big_k = std::f64::consts::PI / (2.0 * a);
     let quarter = (i_pivot / (m * l) / G).sqrt() * big_k;
     let dt = 1e-4;
-    let s = simulate_json(&[
-        &data("pendulum.urdf"),
-        "--duration",
-        &quarter.to_string(),
-        "--dt",
-        "1e-4",
-    ]);
-    assert_eq!(s["format"], "urdf");
-    // URDF carries no gravity: (0, 0, −9.81) m/s².
-    assert_eq!(s["gravity"], serde_json::json!([0.0, 0.0, -9.81]));
-    let t = num(&s, &["simulated_time_s"]);
-    let c = com(&s, 0);
-    let v_bottom = (2.0 * m * G * l / i_pivot).sqrt() * l;
-    // Past the bottom by t − T/4 at v_bottom, to one step's timing (first-order method).
-    let x = -v_bottom * (t - quarter);
-    assert!((c[0] - x).abs() < v_bottom * dt, "x {} vs {x}", c[0]);
-    assert!((c[2] + l).abs() < 1e-4, "z {}", c[2]);
-    let kinetic = num(&s, &["energy", "final", "kinetic"]);
-    assert!(
-        (kinetic - m * G * l).abs() < 1e-3 * m * G * l,
-        "kinetic {kinetic} vs m·g·L {}",
-        m * G * l
-    );
-    // rapier's joint is the only other party: 0.1 % of the energy exchanged.
-    let unaccounted = num(&s, &["energy", "unaccounted_j"]);
-    assert!(unaccounted.abs() < 1e-3 * num(&s, &["energy", "exchanged_j"]));
+    for format in ["urdf", "sdf"] {
+        let s = simulate_json(&[
+            &data(&format!("pendulum.{format}")),
+            "--duration",
+            &quarter.to_string(),
+            "--dt",
+            "1e-4",
+        ]);
+        assert_eq!(s["format"], format);
+        // URDF carries no gravity: (0, 0, −9.81) m/s².
+        assert_eq!(s["gravity"], serde_json::json!([0.0, 0.0, -9.81]));
+        let t = num(&s, &["simulated_time_s"]);
+        let c = com(&s, 0);
+        let v_bottom = (2.0 * m * G * l / i_pivot).sqrt() * l;
+        // Past the bottom by t − T/4 at v_bottom, to one step's timing (first-order method).
+        let x = -v_bottom * (t - quarter);
+        assert!((c[0] - x).abs() < v_bottom * dt, "x {} vs {x}", c[0]);
+        assert!((c[2] + l).abs() < 1e-4, "z {}", c[2]);
+        let kinetic = num(&s, &["energy", "final", "kinetic"]);
+        assert!(
+            (kinetic - m * G * l).abs() < 1e-3 * m * G * l,
+            "kinetic {kinetic} vs m·g·L {}",
+            m * G * l
+        );
+        // rapier's joint is the only other party: 0.1 % of the energy exchanged.
+        let unaccounted = num(&s, &["energy", "unaccounted_j"]);
+        assert!(unaccounted.abs() < 1e-3 * num(&s, &["energy", "exchanged_j"]));
+    }
 }
 
 #[test]
@@ -990,4 +992,28 @@ fn simulate_refuses_bad_input_and_reports_divergence() {
         (at - expected).abs() < 1e-9,
         "diverged at {at} s, expected {expected} s"
     );
+}
+
+/// The chain written as URDF and read back has the chain's modes: the same frequencies as the
+/// RON file to the printed digits (URDF holds every number of it: diagonal K and C, no preload).
+#[test]
+fn modes_of_a_urdf_export_are_the_ron_modes() {
+    let dir = scratch("urdf_round_trip");
+    let urdf = dir.join("chain.urdf").display().to_string();
+    ok(&["export", &data("chain.assembly.ron"), "--to", "urdf", "-o", &urdf]);
+    let freqs = |file: &str| -> Vec<f64> {
+        let v = json(&ok(&["modes", file, "--count", "0", "--json"]));
+        v["modes"]
+            .as_array()
+            .expect("modes")
+            .iter()
+            .map(|m| m["freq_hz"].as_f64().expect("freq"))
+            .collect()
+    };
+    let (a, b) = (freqs(&data("chain.assembly.ron")), freqs(&urdf));
+    assert_eq!(a.len(), 18);
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() <= 1e-9 * x, "{x} Hz vs {y} Hz");
+    }
 }
