@@ -1202,7 +1202,8 @@ impl<'a, 'i> Sdf<'a, 'i> {
             }
         }
         for l in &self.links {
-            if body_of.get(&l.name) != Some(&l.name) {
+            // A link welded to the world under the name `ground` is the ground, not a body.
+            if ground_links.contains(&l.name) || body_of.get(&l.name) != Some(&l.name) {
                 continue;
             }
             let (mass, com, inertia) = match &l.inertial {

@@ -377,3 +377,161 @@ fn frames_bushings_and_static_models() {
     assert!(imp.model.bodies.iter().all(|b| b.fixed));
     let _ = (DPose3::IDENTITY, DVec3::ZERO);
 }
+
+#[test]
+fn inertial_poses_and_rotation_formats() {
+    // The inertial frame yawed 90°: its x is the link's y, so Ixx' = 2 → Iyy, Iyy' = 1 → Ixx;
+    // the same pose three ways (radians, degrees, quaternion) gives the same link pose.
+    let link = |pose: &str| {
+        format!(
+            r#"<sdf version="1.9"><model name="m"><link name="l">{pose}
+  <inertial><pose>0.1 0 0 0 0 1.5707963267948966</pose><mass>3</mass>
+    <inertia><ixx>1</ixx><iyy>2</iyy><izz>3</izz><ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>
+</link></model></sdf>"#
+        )
+    };
+    let rad = import_sdf_str(&link("<pose>1 2 3 0.3 0 0</pose>"), "r.sdf").expect("rad");
+    let deg = import_sdf_str(
+        &link(&format!(
+            "<pose degrees=\"true\">1 2 3 {} 0 0</pose>",
+            0.3f64.to_degrees()
+        )),
+        "d.sdf",
+    )
+    .expect("deg");
+    let (s, c) = (0.15f64.sin(), 0.15f64.cos()); // the quaternion of Rx(0.3)
+    let quat = import_sdf_str(
+        &link(&format!(
+            "<pose rotation_format=\"quat_xyzw\">1 2 3 {s} 0 0 {c}</pose>"
+        )),
+        "q.sdf",
+    )
+    .expect("quat");
+    let b = rad.model.body("l").expect("l");
+    assert!(close(b.com, [0.1, 0.0, 0.0], 1e-15));
+    let i = b.inertia;
+    assert!(
+        (i[0][0] - 2.0).abs() < 1e-12 && (i[1][1] - 1.0).abs() < 1e-12 && (i[2][2] - 3.0).abs() < 1e-12,
+        "{i:?}"
+    );
+    assert!(i[0][1].abs() < 1e-12, "{i:?}");
+    for other in [&deg, &quat] {
+        let o = other.model.body("l").expect("l");
+        assert!(close(o.assembly_from_body.translation, [1.0, 2.0, 3.0], 1e-15));
+        let a = angle(
+            o.assembly_from_body.to_pose().rotation,
+            b.assembly_from_body.to_pose().rotation,
+        );
+        assert!(a < 1e-12, "{a}");
+    }
+    assert!(
+        angle(
+            b.assembly_from_body.to_pose().rotation,
+            DQuat::from_rotation_x(0.3)
+        ) < 1e-15
+    );
+}
+
+#[test]
+fn ball_and_sprung_prismatic_joints_survive_the_sdformat_round_trip() {
+    let text = PENDULUM.replace(
+        "  </model>",
+        r#"    <link name="bob"><pose>0 0 0 0 0 0</pose><inertial><mass>0.5</mass></inertial></link>
+    <link name="slider"><pose>0 0 -0.2 0 0 0</pose><inertial><mass>0.2</mass></inertial></link>
+    <joint name="ball" type="ball"><parent>lower</parent><child>bob</child></joint>
+    <joint name="slide" type="prismatic"><parent>bob</parent><child>slider</child>
+      <axis><xyz>0 0 1</xyz><limit><lower>-0.1</lower><upper>0.3</upper></limit>
+        <dynamics><damping>4</damping><spring_stiffness>250</spring_stiffness><spring_reference>0.05</spring_reference></dynamics></axis>
+    </joint>
+  </model>"#,
+    );
+    let first = import_sdf_str(&text, "more.sdf").expect("import");
+    // Drake reads joint springs on revolute joints only: said, not silent.
+    assert!(
+        first
+            .warnings
+            .iter()
+            .any(|w| w.contains("prismatic joint `slide`")),
+        "{:#?}",
+        first.warnings
+    );
+    let slide = first.model.joint("slide").expect("slide");
+    assert_eq!(
+        slide.kind,
+        JointKind::Prismatic {
+            axis: [0.0, 0.0, 1.0],
+            limits: Some([-0.1, 0.3])
+        }
+    );
+    assert_eq!(
+        (slide.damping, slide.spring),
+        (
+            4.0,
+            Some(JointSpring {
+                stiffness: 250.0,
+                reference: 0.05
+            })
+        )
+    );
+    assert_eq!(
+        first.model.joint("ball").expect("ball").kind,
+        JointKind::Spherical
+    );
+    let back = import_sdf_str(&export_sdf(&first.model).expect("export"), "back.sdf").expect("again");
+    assert_eq!(back.model.joints.len(), 4);
+    for j in &first.model.joints {
+        same_joint(j, back.model.joint(&j.name).expect("kept"));
+    }
+    // URDF has no ball joint Drake reads: an error naming it (the rest of this model fits URDF).
+    let ball = urdf_shaped_pendulum(false).replace(
+        "  </model>",
+        r#"    <link name="bob"><inertial><mass>0.5</mass></inertial></link>
+    <joint name="ball" type="ball"><parent>lower</parent><child>bob</child></joint>
+  </model>"#,
+    );
+    let m = import_sdf_str(&ball, "ball.sdf").expect("import").model;
+    let e = export_urdf(&m).expect_err("no ball in URDF").to_string();
+    assert!(
+        e.starts_with("cannot export joint `ball`: URDF has no ball joint"),
+        "{e}"
+    );
+}
+
+#[test]
+fn what_bushkit_cannot_import_is_an_error_naming_it() {
+    let model = |body: &str| {
+        format!("<sdf version=\"1.9\">\n<model name=\"m\">\n<link name=\"a\"/>\n{body}\n</model>\n</sdf>")
+    };
+    let err = |text: &str| import_sdf_str(text, "x.sdf").expect_err("rejected").to_string();
+    let e = err(&model("<include><uri>model://other</uri></include>"));
+    assert!(
+        e.starts_with("x.sdf:4: <include>") && e.contains("not supported"),
+        "{e}"
+    );
+    let e = err(&model("<model name=\"inner\"><link name=\"b\"/></model>"));
+    assert!(
+        e.contains("<model> `inner`") && e.contains("not supported"),
+        "{e}"
+    );
+    let e = err(&model(
+        "<link name=\"b\"/><joint name=\"u\" type=\"universal\"><parent>a</parent><child>b</child></joint>",
+    ));
+    assert!(
+        e.starts_with("x.sdf:4: <joint> `u`: joint type `universal` is not supported"),
+        "{e}"
+    );
+    let e = err(&model(
+        "<link name=\"b\"/><joint name=\"r\" type=\"revolute\"><parent>a</parent><child>b</child></joint>",
+    ));
+    assert!(e.contains("<joint> `r`: a revolute joint needs an <axis>"), "{e}");
+    let e = err(&model(
+        "<link name=\"b\"/><joint name=\"r\" type=\"revolute\"><parent>a</parent><child>bb</child><axis/></joint>",
+    ));
+    assert!(e.contains("unknown frame `bb` (did you mean `b`?)"), "{e}");
+    let e = err("<sdf version=\"1.9\"><world name=\"w\"/></sdf>");
+    assert!(e.contains("<world> `w`"), "{e}");
+    let e = err(&model(
+        "<link name=\"b\"><pose relative_to=\"c\">0 0 0 0 0 0</pose></link><link name=\"c\"><pose relative_to=\"b\">0 0 0 0 0 0</pose></link>",
+    ));
+    assert!(e.contains("cycle"), "{e}");
+}
