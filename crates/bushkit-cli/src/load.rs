@@ -80,8 +80,7 @@ impl Loaded {
         self.assembly.as_ref().ok_or_else(|| {
             anyhow!(
                 "{what} needs named parameters, which only .assembly.ron files have ({} files carry numbers \
-                 only); write the model as RON with `bushkit export FILE --to ron` (a model without joints) \
-                 and give it parameters",
+                 only); write the model as RON with `bushkit export FILE --to ron` and give it parameters",
                 self.format.label().to_uppercase()
             )
         })

@@ -808,11 +808,11 @@ fn simulate_damped_sdof_matches_the_exact_response_and_balances_energy() {
     }
 }
 
-/// A pendulum (URDF and SDFormat) released horizontally: a quarter period of a 90° swing is
+/// A pendulum (URDF, SDFormat, and the URDF exported to RON) released horizontally: a quarter period of a 90° swing is
 /// √(L_eq/g)·K(sin 45°), L_eq = I_pivot/(m·L), with K the complete elliptic integral (by the
 /// arithmetic-geometric mean); at the bottom ½·I_pivot·ω² = m·g·L.
 #[test]
-fn simulate_urdf_and_sdf_pendulums_reach_the_bottom_at_a_quarter_period() {
+fn simulate_pendulums_in_every_format_reach_the_bottom_at_a_quarter_period() {
     let (m, l, ic) = (1.0_f64, 0.5_f64, 1e-6_f64);
     let i_pivot = m * l * l + ic;
     let k = std::f64::consts::FRAC_1_SQRT_2;
@@ -823,16 +823,24 @@ fn simulate_urdf_and_sdf_pendulums_reach_the_bottom_at_a_quarter_period() {
     let big_k = std::f64::consts::PI / (2.0 * a);
     let quarter = (i_pivot / (m * l) / G).sqrt() * big_k;
     let dt = 1e-4;
-    for format in ["urdf", "sdf"] {
-        let s = simulate_json(&[
-            &data(&format!("pendulum.{format}")),
-            "--duration",
-            &quarter.to_string(),
-            "--dt",
-            "1e-4",
-        ]);
+    // The URDF written as RON (with its joint) is the third format.
+    let ron = scratch("pendulum_ron").join("pendulum.assembly.ron");
+    ok(&[
+        "export",
+        &data("pendulum.urdf"),
+        "--to",
+        "ron",
+        "-o",
+        &ron.display().to_string(),
+    ]);
+    for (format, file) in [
+        ("urdf", data("pendulum.urdf")),
+        ("sdf", data("pendulum.sdf")),
+        ("ron", ron.display().to_string()),
+    ] {
+        let s = simulate_json(&[&file, "--duration", &quarter.to_string(), "--dt", "1e-4"]);
         assert_eq!(s["format"], format);
-        // URDF carries no gravity: (0, 0, −9.81) m/s².
+        // URDF and SDFormat carry no gravity: (0, 0, −9.81) m/s² (written into the RON export).
         assert_eq!(s["gravity"], serde_json::json!([0.0, 0.0, -9.81]));
         let t = num(&s, &["simulated_time_s"]);
         let c = com(&s, 0);
