@@ -3,15 +3,12 @@
 //! isolators (a bushing) on a base plate that rests on the floor by contact, with a gripper on a
 //! compliant wrist (a second bushing). Every link has a box collider.
 //!
-//! * **Linear model** (bushkit-modal knows bushings and springs, not rapier's joints or
-//!   contacts): the plate is taken as fixed (it is held by its weight on the floor), and each
-//!   revolute joint is *locked* by a bushing in its place: rigid (1e8 N/m, 1e6 N·m/rad) in the five
-//!   directions the joint constrains and, about its axis, the servo's stiffness and damping. With
-//!   a rigid servo this is the arm as one rigid assembly; with the servo's finite gains it is the
-//!   exact linearization of a servo-held revolute joint. Static equilibrium under gravity, then
-//!   modes.
-//! * **Simulation**: the same robot in rapier through `bushkit_core::World::step`, with the real
-//!   revolute joints (rapier joint motors as the servos, `MotorModel::ForceBased`), the colliders,
+//! * **Linear model**: the plate is taken as fixed (it is held by its weight on the floor); the
+//!   arm stays on its real revolute joints, each held by its servo (a joint spring and joint
+//!   damping), linearized in joint coordinates under gravity, then modes.
+//! * **Simulation**: the same robot in rapier through `bushkit_core::World::step` with the
+//!   implicit integrator at dt = 5e-4 s, the real revolute joints (the servos are the same
+//!   joint-coordinate force elements the linear model sees), the colliders,
 //!   and the plate on the floor by contact and friction. After settling at the equilibrium, the
 //!   turret is tapped (an impulse) four ways; the dominant frequency of its velocity
 //!   is the peak of the DFT of the free response, compared with the linear mode that the linear

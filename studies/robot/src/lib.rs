@@ -3,15 +3,14 @@
 //! isolators (a bushing) on a base plate that rests on the floor by contact, with a gripper on a
 //! compliant wrist (a second bushing). Every link has a box collider.
 //!
-//! * **Linear model** (bushkit-modal knows bushings and springs, not rapier's joints or
-//!   contacts): the plate is taken as fixed (it is held by its weight on the floor), and each
-//!   revolute joint is *locked* by a bushing in its place: rigid (1e8 N/m, 1e6 N·m/rad) in the five
-//!   directions the joint constrains and, about its axis, the servo's stiffness and damping. With
-//!   a rigid servo this is the arm as one rigid assembly; with the servo's finite gains it is the
-//!   exact linearization of a servo-held revolute joint. Static equilibrium under gravity, then
-//!   modes.
+//! * **Linear model**: the plate is taken as fixed (it is held by its weight on the floor); the
+//!   arm stays on its real revolute joints, each held by its servo, a spring and a damper on the
+//!   joint coordinate ([`servo_model`]). bushkit-modal linearizes in the joint coordinates (the
+//!   joint tree's minimal coordinates, ADR 0005). Static equilibrium under gravity, then modes;
+//!   with the joints welded, the arm as one rigid assembly for comparison.
 //! * **Simulation**: the same robot in rapier through `bushkit_core::World::step`, with the real
-//!   revolute joints (rapier joint motors as the servos, `MotorModel::ForceBased`), the colliders,
+//!   revolute joints (rapier impulse joints; the servos are the same joint-coordinate force
+//!   elements the linear model sees), the colliders,
 //!   and the plate on the floor by contact and friction. After settling at the equilibrium, the
 //!   turret is tapped (an impulse) four ways; the dominant frequency of its velocity
 //!   is the peak of the DFT of the free response, compared with the linear mode that the linear
@@ -35,15 +34,17 @@ use bushkit_core::rapier::math::Vector;
 use bushkit_modal::{Axis, Motion};
 use bushkit_urdf::import_urdf_file;
 
-pub use linear::{Servo, linear_model, servo};
+pub use linear::{Servo, linear_model, servo, servo_model};
 pub use render::render;
 
 use crate::dft::dft_peak;
 use crate::linear::{linear_modes, mode_rows, predicted_mode};
 use crate::simulation::{floor_force, joint_error, simulation_world};
 
-/// Simulation time step \[s\] (the stiffest bushing, the wrist, is 35 Hz: ω·dt ≈ 0.02).
-pub const DT_S: f64 = 1e-4;
+/// Simulation time step \[s\], with the implicit integrator: the servos are stiff joint-coordinate
+/// springs on light links (explicit limit ≈ 9.4e-6 s), the trapezoid's period error at the
+/// highest tapped mode (28 Hz) is (ω·dt)²/12 ≈ 0.08 %.
+pub const DT_S: f64 = 5e-4;
 /// Time at rest after the robot is placed at its equilibrium, before the tap \[s\].
 pub const SETTLE_S: f64 = 0.3;
 /// Tap impulse on the turret [N·s]: about 0.05 m/s on the 9.3 kg that the isolators carry.
@@ -52,10 +53,6 @@ pub const TAP_N_S: f64 = 0.5;
 pub const DFT_RATE_HZ: f64 = 1000.0;
 /// DFT search band \[Hz\].
 pub const DFT_BAND_HZ: (f64, f64) = (2.0, 100.0);
-/// Stiffness of the locked translations of a joint in the linear model \[N/m\].
-pub const WELD_N_M: f64 = 1e8;
-/// Stiffness of the locked rotations of a joint in the linear model \[N·m/rad\].
-pub const WELD_N_M_RAD: f64 = 1e6;
 
 /// A file of the workspace's `assets/` directory, by its path relative to it.
 pub fn asset(path: &str) -> PathBuf {
@@ -182,7 +179,9 @@ pub struct RobotReport {
     pub counts: (usize, usize, usize, usize),
     /// Mass carried by the isolators \[kg\] and by the floor \[kg\].
     pub masses: (f64, f64),
-    /// Lowest modes (the locked-joint weld modes in the kHz are left out).
+    /// Number of coordinates of the linear model (joint angles and free bodies' six).
+    pub linear_coordinates: usize,
+    /// Lowest modes.
     pub modes: Vec<ModeRow>,
     /// The same lowest frequencies with rigid joints (the arm one rigid assembly) \[Hz\].
     pub rigid_arm_freqs_hz: Vec<f64>,
@@ -204,7 +203,7 @@ pub fn run(opts: &RobotOptions) -> Result<RobotReport> {
     let imported =
         import_urdf_file(&opts.urdf).with_context(|| format!("importing {}", opts.urdf.display()))?;
 
-    // --- linear model: plate fixed, joints locked, equilibrium under gravity
+    // --- linear model: plate fixed, the arm on its joints and servos, equilibrium under gravity
     let an = linear_modes(&linear_model(&imported, false)?)?;
     let rows = mode_rows(&an, 10)?;
     let (lin, modes) = (&an.lin, &an.modes);
@@ -305,6 +304,7 @@ pub fn run(opts: &RobotOptions) -> Result<RobotReport> {
         warnings: imported.warnings.clone(),
         counts,
         masses: (carried, imported.model.bodies.iter().map(|b| b.mass).sum()),
+        linear_coordinates: an.lin.reduction.as_ref().map_or(lin.n(), |r| r.n()),
         modes: rows,
         rigid_arm_freqs_hz,
         taps,

@@ -1,17 +1,17 @@
-//! The linear model of the robot: the plate fixed, each revolute joint locked by a bushing that
-//! is rigid but for its servo about the joint axis, its modes under gravity, and the mode a tap
-//! excites most.
+//! The linear model of the robot: the plate fixed, the arm on its real revolute joints held by
+//! the servos (a spring and a damper on each joint coordinate), its modes under gravity, and the
+//! mode a tap excites most.
 
 use std::f64::consts::PI;
 
 use anyhow::{Context, Result, bail, ensure};
 use bushkit_modal::{Analysis, LinearModel, Modes, analyze, damped_modes};
-use bushkit_model::{JointKind, Model, ModelBushing, ModelJoint};
+use bushkit_model::{JointKind, JointSpring, Model};
 use bushkit_urdf::Imported;
 
-use crate::{ModeRow, TAP_N_S, Tap, WELD_N_M, WELD_N_M_RAD};
+use crate::{ModeRow, TAP_N_S, Tap};
 
-/// Position servo of a joint: `τ = −k·(θ − θ₀) − c·θ̇` about its axis.
+/// Position servo of a joint: `τ = −k·(θ − θ₀) − c·θ̇` about its axis, θ₀ = the file's pose.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Servo {
     /// k [N·m/rad].
@@ -35,77 +35,60 @@ pub fn servo(joint: &str) -> Servo {
     }
 }
 
-/// The linear model's version of the robot: the plate fixed, each revolute joint a bushing
-/// (rigid but for the servo about its axis; `rigid_arm`: rigid about its axis too, the arm as
-/// one rigid assembly).
+/// The robot with its servos: every revolute joint of the import gets the [`servo`] of its name
+/// as a joint spring (reference 0: the file's pose is the commanded pose) and joint damping. The
+/// model builds them as force elements on the joint coordinate, so the simulation and the linear
+/// model see the same servo.
 ///
 /// # Errors
-/// No body `plate`, a joint that is not revolute, or one with a coordinate spring or damper.
-pub fn linear_model(imported: &Imported, rigid_arm: bool) -> Result<Model> {
+/// A joint that is not revolute, or one whose file already declares a coordinate spring or
+/// damper (the study would silently replace it).
+pub fn servo_model(imported: &Imported) -> Result<Model> {
     let mut model = imported.model.clone();
+    for j in &mut model.joints {
+        if !matches!(j.kind, JointKind::Revolute { .. }) {
+            bail!(
+                "joint `{}`: only revolute joints are servo-held by this study",
+                j.name
+            );
+        }
+        ensure!(
+            j.damping == 0.0 && j.spring.is_none(),
+            "joint `{}`: the file declares coordinate damping or a spring; this study puts its own servo there",
+            j.name
+        );
+        let s = servo(&j.name);
+        j.spring = Some(JointSpring {
+            stiffness: s.stiffness,
+            reference: 0.0,
+        });
+        j.damping = s.damping;
+    }
+    Ok(model)
+}
+
+/// The linear model's version of the robot: the plate fixed (it is held by its weight on the
+/// floor), the arm on its real joints with the servos (`rigid_arm`: every joint welded instead,
+/// the arm one rigid assembly).
+///
+/// # Errors
+/// As [`servo_model`], or no body `plate`.
+pub fn linear_model(imported: &Imported, rigid_arm: bool) -> Result<Model> {
+    let mut model = servo_model(imported)?;
     let plate = model
         .bodies
         .iter_mut()
         .find(|b| b.name == "plate")
         .context("no body `plate`")?;
     plate.fixed = true;
-    // The joints become bushings here: the linear model knows no rapier joint.
-    let joints = std::mem::take(&mut model.joints);
-    for j in &joints {
-        let JointKind::Revolute { axis, .. } = j.kind else {
-            bail!(
-                "joint `{}`: only revolute joints are locked by this study",
-                j.name
-            );
-        };
-        // rapier's joints in the simulation carry no coordinate spring or damper, so the linear
-        // model takes none either: a file that declares them is not this study's robot.
-        ensure!(
-            j.damping == 0.0 && j.spring.is_none(),
-            "joint `{}`: coordinate damping or spring declared, which the simulation would ignore",
-            j.name
-        );
-        let s = if rigid_arm {
-            Servo {
-                stiffness: WELD_N_M_RAD,
-                damping: 0.0,
-            }
-        } else {
-            servo(&j.name)
-        };
-        model.bushings.push(joint_bushing(j, axis, s));
-    }
-    Ok(model)
-}
-
-/// A bushing in place of a revolute joint, in the joint frame: `K = k_weld` on translations,
-/// `k_weld·(I − a·aᵀ) + k_servo·a·aᵀ` on rotations, `C = c_servo·a·aᵀ`.
-fn joint_bushing(j: &ModelJoint, axis: [f64; 3], s: Servo) -> ModelBushing {
-    let norm = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let a = axis.map(|x| x / norm);
-    let mut k = [[0.0; 6]; 6];
-    let mut c = [[0.0; 6]; 6];
-    for i in 0..3 {
-        k[i][i] = WELD_N_M;
-        for m in 0..3 {
-            let aa = a[i] * a[m];
-            let identity = if i == m { 1.0 } else { 0.0 };
-            k[3 + i][3 + m] = WELD_N_M_RAD * (identity - aa) + s.stiffness * aa;
-            c[3 + i][3 + m] = s.damping * aa;
+    if rigid_arm {
+        for j in &mut model.joints {
+            j.kind = JointKind::Fixed;
+            j.spring = None;
+            j.damping = 0.0;
         }
     }
-    ModelBushing {
-        name: format!("{} (locked)", j.name),
-        body_a: j.parent.clone(),
-        body_c: j.child.clone(),
-        body_a_from_frame_a: j.parent_from_joint,
-        body_c_from_frame_c: j.child_from_joint,
-        stiffness: k,
-        damping: c,
-        preload: [0.0; 6],
-        rest: [0.0; 6],
-        source: j.source.clone(),
-    }
+    Ok(model)
 }
 
 /// Static equilibrium under gravity, linearization, modes and their description (the import's

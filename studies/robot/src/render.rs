@@ -29,7 +29,8 @@ pub fn render(r: &RobotReport) -> String {
     );
     let _ = writeln!(
         s,
-        "\nLinear model (plate fixed, joints locked with their servo stiffness, equilibrium under gravity):"
+        "\nLinear model (plate fixed, the arm on its revolute joints with the servos, {} coordinates; equilibrium under gravity):",
+        r.linear_coordinates
     );
     let _ = writeln!(
         s,
@@ -54,7 +55,7 @@ pub fn render(r: &RobotReport) -> String {
     let rigid: Vec<String> = r.rigid_arm_freqs_hz.iter().map(|f| format!("{f:.2}")).collect();
     let _ = writeln!(
         s,
-        "With rigid joints instead of servos (the arm one rigid assembly): {} Hz",
+        "With the joints welded instead (the arm one rigid assembly): {} Hz",
         rigid.join(", ")
     );
     let _ = writeln!(

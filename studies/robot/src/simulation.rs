@@ -1,35 +1,27 @@
-//! The simulated robot: the import's world in rapier with servos on its revolute joints, the
-//! floor's contact force and the servos' deflection.
+//! The simulated robot: the servo model (joint springs and dampers as force elements) in rapier
+//! with its joints and colliders, the floor's contact force and the servos' deflection.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use bushkit_core::World;
-use bushkit_core::rapier::dynamics::{JointAxis, MotorModel, RigidBodyHandle};
+use bushkit_core::rapier::dynamics::RigidBodyHandle;
+use bushkit_core::world::Integrator;
 use bushkit_urdf::{Handles, Imported};
 
 use crate::DT_S;
-use crate::linear::servo;
+use crate::linear::servo_model;
 
-/// The simulated robot: the import's world with the servos on its joints.
+/// The simulated robot: [`servo_model`] with the import's colliders, at [`DT_S`].
 ///
 /// # Errors
-/// The import's build errors, or a joint missing from the world.
+/// As [`servo_model`], or the build's.
 pub fn simulation_world(imported: &Imported) -> Result<(World, Handles)> {
-    let (mut world, handles) = imported.build()?;
-    for (name, h) in &handles.joints {
-        let s = servo(name);
-        let joint = world
-            .physics
-            .impulse_joints
-            .get_mut(*h, true)
-            .with_context(|| format!("joint `{name}`"))?;
-        joint
-            .data
-            .set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
-        joint
-            .data
-            .set_motor_position(JointAxis::AngX, 0.0, s.stiffness, s.damping);
-    }
+    let with_servos = Imported {
+        model: servo_model(imported)?,
+        ..imported.clone()
+    };
+    let (mut world, handles) = with_servos.build()?;
     world.set_dt(DT_S);
+    world.set_integrator(Integrator::Implicit);
     Ok((world, handles))
 }
 

@@ -1,6 +1,6 @@
-//! The robot study runs headless in its short mode, and the resonances rapier simulates
-//! (revolute joints on servos, colliders, the plate on the floor by contact) match the linear
-//! model with the joints locked within 2 %.
+//! The robot study runs headless in its short mode, and the resonances rapier simulates with the
+//! implicit integrator (revolute joints with servos, colliders, the plate on the floor by contact)
+//! match the linear model in joint coordinates within 2 %.
 
 use bushkit_robot::{RobotOptions, TAPS, render, run};
 
@@ -9,6 +9,9 @@ fn simulated_resonances_match_the_linear_model() -> anyhow::Result<()> {
     let report = run(&RobotOptions::new(true))?;
     println!("{}", render(&report));
     assert_eq!(report.taps.len(), TAPS.len());
+    // Joint coordinates, not a bushing in each joint's place: turret 6 + shoulder + elbow +
+    // gripper 6.
+    assert_eq!(report.linear_coordinates, 14);
     for t in &report.taps {
         assert!(
             t.rel_error.abs() < 0.02,
