@@ -21,7 +21,7 @@ use std::collections::HashMap;
 
 use bushkit_core::rapier::dynamics::RigidBodyHandle;
 use bushkit_core::rapier::math::Vector;
-use bushkit_core::tree::{Coordinate, JointTree};
+use bushkit_core::tree::{Coordinate, CoordinateKind, JointTree};
 use bushkit_core::{BodyState, World};
 use nalgebra::{DMatrix, DVector};
 
@@ -75,6 +75,9 @@ impl Reduction {
         self.coordinates.iter().position(|c| c.label == label)
     }
 }
+
+/// Largest rotation of one Newton step in joint coordinates \[rad\].
+const MAX_TURN: f64 = 0.5;
 
 /// The joint tree of a world with joints on its dynamic bodies; `None` for a jointless world
 /// (or one whose joints all join base bodies), which keeps the body-coordinate path.
@@ -246,9 +249,24 @@ pub(crate) fn equilibrium(
         iterations += 1;
         let h = jacobian_derivative(tree, &map, &lay, &p);
         let k = reduced_stiffness(&p, &h);
-        let dq = match k.clone().lu().solve(&p.q) {
-            Some(d) if d.iter().all(|x| x.is_finite()) => d,
-            _ => return Err(unconstrained(world, tree, &k)),
+        let dq = newton_step(&k, &p.q, tol).map_err(|i| unconstrained(world, tree, i, p.q[i]))?;
+        // A trust region on the angles: a Newton step of more than MAX_TURN rad (far from the
+        // equilibrium, or along a soft mechanism) is scaled down, keeping its direction.
+        let turn = tree
+            .coordinates()
+            .iter()
+            .zip(dq.iter())
+            .filter(|(c, _)| {
+                !matches!(
+                    c.kind,
+                    CoordinateKind::Prismatic | CoordinateKind::RootTranslation(_)
+                )
+            })
+            .fold(0.0f64, |m, (_, x)| m.max(x.abs()));
+        let dq = if turn > MAX_TURN {
+            dq * (MAX_TURN / turn)
+        } else {
+            dq
         };
         let mut step = 1.0;
         loop {
@@ -275,17 +293,38 @@ pub(crate) fn equilibrium(
     })
 }
 
-fn unconstrained(world: &World, tree: &JointTree, k: &DMatrix<f64>) -> ModalError {
-    let mut best = (f64::INFINITY, 0);
-    for i in 0..k.nrows() {
-        if k[(i, i)].abs() < best.0 {
-            best = (k[(i, i)].abs(), i);
-        }
+/// The Newton step `K dq = Q`. A singular K (a mechanism, free components) takes the
+/// minimum-norm step of the pseudo-inverse, which is exact when Q has no component the stiffness
+/// cannot react (internal forces of a free component, a mechanism at rest); otherwise (an
+/// unreacted part above the tolerance and 10⁻⁶ of Q) the coordinate with the largest unreacted
+/// generalized force is returned.
+fn newton_step(k: &DMatrix<f64>, q: &DVector<f64>, tol: f64) -> Result<DVector<f64>, usize> {
+    let scale = q.amax();
+    let solved = |d: &DVector<f64>| d.iter().all(|x| x.is_finite()) && (k * d - q).amax() <= 1e-9 * scale;
+    if let Some(d) = k.clone().lu().solve(q).filter(solved) {
+        return Ok(d);
     }
-    let c = &tree.coordinates()[best.1];
+    let svd = k.clone().svd(true, true);
+    let smax = svd.singular_values.max();
+    let d = svd
+        .solve(q, 1e-10 * smax)
+        .ok()
+        .filter(|d| d.iter().all(|x| x.is_finite()));
+    let unreacted = match &d {
+        Some(d) => q - k * d,
+        None => q.clone(),
+    };
+    match d {
+        Some(d) if unreacted.amax() <= (1e-6 * scale).max(tol) => Ok(d),
+        _ => Err(worst(&unreacted)),
+    }
+}
+
+fn unconstrained(world: &World, tree: &JointTree, i: usize, load: f64) -> ModalError {
+    let c = &tree.coordinates()[i];
     ModalError::Unconstrained {
         what: format!(
-            "joint coordinate '{}' (body '{}')",
+            "joint coordinate '{}' (body '{}') against its generalized force {load:.3e} N or N·m",
             c.label,
             coordinate_body(world, c)
         ),

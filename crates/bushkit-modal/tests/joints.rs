@@ -1027,3 +1027,136 @@ fn springs_on_ball_joints_and_joint_loops_are_errors_naming_the_joints() {
     assert!(matches!(err, ModalError::Tree(_)), "{err:?}");
     assert!(err.to_string().contains("bushing"), "{err}");
 }
+
+/// Two coaxial discs on a revolute joint, floating free: centres of mass on the axis (z through
+/// the origin), a joint spring with a reference away from the start.
+fn floating_pair(gravity: bool) -> Model {
+    let mut model = Model::new("floating pair");
+    if gravity {
+        model.gravity = [0.0, -G, 0.0];
+    }
+    model.bodies.push(link(
+        "hub",
+        at(0.0, 0.0, 0.0),
+        2.0,
+        [0.0, 0.0, -0.05],
+        diag3([0.02, 0.03, 0.011]),
+    ));
+    model.bodies.push(link(
+        "rim",
+        at(0.0, 0.0, 0.1),
+        1.2,
+        [0.0, 0.0, 0.04],
+        diag3([0.015, 0.01, 0.007]),
+    ));
+    let mut j = revolute("axle", "hub", "rim", at(0.0, 0.0, 0.1), [0.0, 0.0, 1.0]);
+    j.spring = Some(JointSpring {
+        stiffness: 25.0,
+        reference: 0.6,
+    });
+    model.joints.push(j);
+    model
+}
+
+#[test]
+fn a_floating_jointed_pair_relaxes_its_spring_and_has_six_rigid_modes() {
+    // The tangent stiffness is singular (six rigid-body modes) but the spring's load is internal:
+    // Newton's pseudo-inverse step relaxes it to the reference, q = 0.6 rad, with no rigid motion
+    // of the pair's axis. Hand: the relative rotation of two discs about their common axis,
+    // ω² = k (1/I_hub + 1/I_rim) (axial inertias; centres of mass on the axis).
+    let built = floating_pair(false).build().expect("build");
+    let opts = EquilibriumOptions {
+        gravity: false,
+        ..EquilibriumOptions::default()
+    };
+    let eq = equilibrium(&built.world, &opts).expect("equilibrium");
+    let quat = |q: DQuat| UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z));
+    let hub = quat(body_state(&eq, &built, "hub").world_from_body.rotation);
+    let rim = quat(body_state(&eq, &built, "rim").world_from_body.rotation);
+    let q = log(&(hub.inverse() * rim));
+    assert!(
+        (q - Vector3::new(0.0, 0.0, 0.6)).amax() < 1e-9,
+        "relative rotation {q}"
+    );
+    // Angular momentum is not a static quantity, but the axis stays the z axis: no tilt.
+    assert!(log(&hub).xy().amax() < 1e-9 && log(&rim).xy().amax() < 1e-9);
+    let lin = linearize(&built.world, &eq).expect("linearize");
+    assert_eq!(lin.n_coordinates(), 7);
+    let modes = modes(&lin).expect("modes");
+    assert_eq!(modes.modes.iter().filter(|m| m.rigid).count(), 6);
+    let hand = 25.0 * (1.0 / 0.011 + 1.0 / 0.007);
+    assert!(
+        rel(modes.modes[6].omega2, hand) < 1e-9,
+        "ω² {} vs hand {hand}",
+        modes.modes[6].omega2
+    );
+
+    // Under gravity nothing holds the pair: the error names a root translation.
+    let built = floating_pair(true).build().expect("build");
+    let err = equilibrium(&built.world, &EquilibriumOptions::default()).expect_err("free fall");
+    let ModalError::Unconstrained { what } = &err else {
+        panic!("{err:?}")
+    };
+    assert!(what.contains("hub.y"), "{what}");
+}
+
+#[test]
+fn a_joint_spring_swings_in_the_time_domain_at_the_linear_frequency() {
+    // One link on a revolute joint to ground with a joint spring, no gravity, released 0.05 rad
+    // from the spring's reference: rapier's joint and bushkit's joint-spring element together
+    // swing at the linear model's ω = √(k / I_o) (hand: I_o = I_c + m l_c²).
+    let (m, lc, ic, k) = (0.8, 0.2, 0.004, 3.0);
+    let mut model = Model::new("sprung link");
+    model.bodies.push(link(
+        "arm",
+        DPose3::IDENTITY,
+        m,
+        [lc, 0.0, 0.0],
+        diag3([0.001, 0.003, ic]),
+    ));
+    let mut j = revolute("hinge", "ground", "arm", DPose3::IDENTITY, [0.0, 0.0, 1.0]);
+    j.spring = Some(JointSpring {
+        stiffness: k,
+        reference: -0.05,
+    });
+    model.joints.push(j);
+    let mut built = model.build().expect("build");
+    let io = ic + m * lc * lc;
+    let omega = (k / io).sqrt();
+
+    // The linear model at the spring's reference (the equilibrium).
+    let eq = equilibrium(
+        &built.world,
+        &EquilibriumOptions {
+            gravity: false,
+            ..EquilibriumOptions::default()
+        },
+    )
+    .expect("equilibrium");
+    let lin = linearize(&built.world, &eq).expect("linearize");
+    let modes = modes(&lin).expect("modes");
+    assert!(rel(modes.modes[0].omega2, omega * omega) < 1e-12);
+
+    let h = built.handles.body("arm").expect("arm");
+    let dt = 1e-4;
+    built.world.set_dt(dt);
+    let mut crossings = Vec::new();
+    let mut prev = 0.0;
+    for step in 1..=(3.5 * 2.0 * PI / omega / dt) as usize {
+        built.world.step().expect("step");
+        let w = built.world.body(h).expect("arm").angvel().z;
+        if step > 1 && prev < 0.0 && w >= 0.0 {
+            // Linear interpolation of the upward zero crossing of the angular velocity.
+            crossings.push(dt * (step as f64 - 1.0 + prev / (prev - w)));
+        }
+        prev = w;
+    }
+    assert!(crossings.len() >= 3, "{crossings:?}");
+    let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    // Measured 3.5e-8 (symplectic Euler, (ω·dt)²/24 ≈ 3e-8).
+    assert!(
+        rel(period, 2.0 * PI / omega) < 1e-6,
+        "period {period} vs {}",
+        2.0 * PI / omega
+    );
+}
