@@ -4,6 +4,7 @@
 
 use bushkit_core::math::perturb_pose;
 use bushkit_core::rapier::math::{Pose, Vector};
+use bushkit_core::world::Integrator;
 use bushkit_core::{BodyState, TimeStepPolicy, World};
 use bushkit_modal::{Axis, Equilibrium, LinearModel};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -67,7 +68,10 @@ pub struct TimeSweepSpec {
     pub amplitude: f64,
     /// Frequencies \[Hz\].
     pub freqs_hz: Vec<f64>,
-    /// Fixed time step \[s\]; `None`: from the stability estimate.
+    /// Integrator of the time-domain runs ([`Integrator::Explicit`] by default).
+    pub integrator: Integrator,
+    /// Fixed time step \[s\] (rounded to a whole number of steps per period); `None`: from the
+    /// stability estimate (explicit) or `min_steps_per_period` steps per period (implicit).
     pub dt: Option<f64>,
     /// Fraction of the critical step (from the linear model's modes) used when `dt` is `None`.
     pub dt_safety: f64,
@@ -102,6 +106,7 @@ impl TimeSweepSpec {
             output_channel,
             amplitude,
             freqs_hz,
+            integrator: Integrator::Explicit,
             dt: None,
             dt_safety: 0.5,
             min_steps_per_period: 200,
@@ -208,6 +213,8 @@ where
 {
     let lin = resp.model();
     let mut world = factory().map_err(|e| SweepError::Build(e.to_string()))?;
+    let implicit = spec.integrator == Integrator::Implicit;
+    world.set_integrator(spec.integrator);
     world.set_gravity(eq.gravity);
     eq.apply_to(&mut world);
     let omega = 2.0 * std::f64::consts::PI * freq_hz;
@@ -236,6 +243,7 @@ where
             }
             steps
         }
+        None if implicit => spec.min_steps_per_period.max(20),
         None => {
             let dt_max = spec.dt_safety * critical_dt.unwrap_or_else(|| world.stability().critical_dt);
             ((period / dt_max).ceil() as usize).max(spec.min_steps_per_period)
@@ -306,8 +314,10 @@ where
             let t = n as f64 * dt;
             world.step().map_err(err)?;
             let v = read(&world);
-            // Symplectic Euler: v_{n+1} = v_n + a_n·dt, a_n from the forces at t_n.
+            // Symplectic Euler: v_{n+1} = v_n + a_n·dt, a_n from the forces at t_n. Trapezoid:
+            // v_{n+1} = v_n + (a_n + a_{n+1})·dt/2, a sample at t_n + dt/2.
             let a = (v - v_prev) / dt;
+            let t = if implicit { t + 0.5 * dt } else { t };
             v_prev = v;
             sc += a * (omega * t).cos();
             ss += a * (omega * t).sin();
@@ -341,4 +351,87 @@ where
         converged,
         dt,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bushkit_core::rapier::prelude::{MassProperties, RigidBodyBuilder};
+    use bushkit_core::{BushingBuilder, WorldOptions};
+    use nalgebra::Matrix6;
+
+    /// Mass 1 kg on a bushing to ground: x at 5 Hz with ζ = 0.1; the other axes carry a stiff
+    /// 1 kHz mount (ω·dt ≈ 6.3 at 1 ms, beyond the explicit limit ω·dt ≤ 2).
+    const M_KG: f64 = 1.0;
+    const F0_HZ: f64 = 5.0;
+    const ZETA: f64 = 0.1;
+
+    fn sdof() -> Result<World, String> {
+        let mut w = World::new(WorldOptions::default());
+        let h = w
+            .insert_body(
+                "mass",
+                RigidBodyBuilder::dynamic().additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    M_KG,
+                    Vector::new(0.01, 0.01, 0.01),
+                )),
+            )
+            .map_err(|e| e.to_string())?;
+        let g = w.ground();
+        let w0 = std::f64::consts::TAU * F0_HZ;
+        let stiff = (std::f64::consts::TAU * 1000.0).powi(2);
+        let k = [
+            w0 * w0 * M_KG,
+            stiff,
+            stiff,
+            0.01 * stiff,
+            0.01 * stiff,
+            0.01 * stiff,
+        ];
+        let mut c = k.map(|x| 2.0 * 0.05 * (x * M_KG).sqrt());
+        c[0] = 2.0 * ZETA * w0 * M_KG;
+        c[3..].iter_mut().for_each(|x| *x *= 0.1);
+        let b = BushingBuilder::new(Some(g), Some(h))
+            .name("mount")
+            .stiffness(Matrix6::from_diagonal(&k.into()))
+            .damping(Matrix6::from_diagonal(&c.into()))
+            .build()
+            .map_err(|e| e.to_string())?;
+        w.bushings.insert(b);
+        Ok(w)
+    }
+
+    /// The implicit sweep at dt = 1 ms against the analytic base-excitation transmissibility
+    /// √((1 + (2ζr)²)/((1 − r²)² + (2ζr)²)), r = f/f0: within 0.5 % at 2, 5 (resonance) and 10 Hz
+    /// (the trapezoid's accelerations are sampled at mid-step).
+    #[test]
+    fn implicit_sweep_matches_the_analytic_sdof_transmissibility() {
+        let world = sdof().expect("sdof");
+        let eq = Equilibrium::current(&world, false);
+        let lin = bushkit_modal::linearize(&world, &eq).expect("linearize");
+        let freqs = vec![2.0, 5.0, 10.0];
+        let mut spec = TimeSweepSpec::new("ground", Axis::X, "mass", Axis::X, 1.0, freqs.clone());
+        spec.integrator = Integrator::Implicit;
+        spec.dt = Some(1e-3);
+        spec.progress = false;
+        spec.max_periods = 60;
+        let pts = time_sweep(&sdof, &lin, &eq, &spec).expect("implicit sweep");
+        for (p, f) in pts.iter().zip(&freqs) {
+            let r = f / F0_HZ;
+            let num = 1.0 + (2.0 * ZETA * r).powi(2);
+            let den = (1.0 - r * r).powi(2) + (2.0 * ZETA * r).powi(2);
+            let exact = (num / den).sqrt();
+            let err = (p.tr_harmonic - exact).abs() / exact;
+            println!(
+                "{f} Hz: implicit TR {:.5} (max-based {:.5}), analytic {exact:.5}, error {:.3} %, {} periods",
+                p.tr_harmonic,
+                p.tr,
+                100.0 * err,
+                p.periods
+            );
+            assert!(p.converged, "{f} Hz did not reach steady state");
+            assert!(err < 5e-3, "{f} Hz: TR {} vs {exact}", p.tr_harmonic);
+        }
+    }
 }

@@ -9,6 +9,9 @@
 //! * `program`: the element sets compiled into per-step slots and AVX batches, and their
 //!   evaluation;
 //! * `stability`: [`World::stability`], the explicit stability estimate, and its cache;
+//! * `implicit`: the implicit step ([`Integrator::Implicit`]: a linearly implicit trapezoid on the
+//!   element forces with their exact Jacobians, stepped through rapier; joints through the joint
+//!   tree's reduced system) and [`World::implicit_accuracy`];
 //! * `energy`: [`World::energy`] and [`Energy`].
 //!
 //! # Damping velocity, stability estimate, time-step policy (§12 of [`crate::bushing`], continued)
