@@ -90,7 +90,7 @@ pub fn run(args: &ModesArgs) -> Result<()> {
         println!(
             "{}: {} DOF, {:.3} kg free mass; operating point: {op}",
             m.name,
-            an.lin.n(),
+            an.lin.n_coordinates(),
             an.lin.free_mass()
         );
         println!("showing {count} of {} modes", all.len());
