@@ -42,8 +42,8 @@ const ARM: &str = r#"Assembly(
     ],
 )"#;
 
-/// The arm with what only SDFormat holds: joint springs and the ball wrist.
-fn arm_sdf() -> String {
+/// The arm with the ball wrist (URDF writes it as Drake's `<drake:joint type="ball">`).
+fn arm_with_ball() -> String {
     ARM.replace(
         "        // HAND\n",
         "        Body(name: \"hand\", mass: 0.1, inertia: Principal(moments: (0.0001, 0.0001, 0.0001)), pose: (xyz: (\"0.07 * cos(psi)\", \"0.5 + 0.07 * sin(psi)\", 0.3), rpy: (0, 0, \"psi\"))),\n",
@@ -52,11 +52,16 @@ fn arm_sdf() -> String {
         "        // WRIST\n",
         "        Joint(name: \"wrist\", kind: Ball, parent: \"tool\", child: \"hand\", at: (xyz: (0.02, 0, 0))),\n",
     )
-    .replace(
-        "// SHOULDER SPRING",
-        "spring: (stiffness: 3, reference: 0.2),",
-    )
-    .replace("// SLIDE SPRING", "spring: (stiffness: 400, reference: 0.01),")
+}
+
+/// The arm with the ball wrist and what only SDFormat holds: joint springs.
+fn arm_sdf() -> String {
+    with_springs(&arm_with_ball())
+}
+
+fn with_springs(src: &str) -> String {
+    src.replace("// SHOULDER SPRING", "spring: (stiffness: 3, reference: 0.2),")
+        .replace("// SLIDE SPRING", "spring: (stiffness: 400, reference: 0.01),")
 }
 
 /// One joint as the file says it, by hand: kind, damping, spring, the parent, and J in the
@@ -72,9 +77,9 @@ struct Expected {
     yaw: f64,
 }
 
-fn expected(with_sdf_extras: bool) -> Vec<Expected> {
+fn expected(ball: bool, springs: bool) -> Vec<Expected> {
     let half_pi = std::f64::consts::FRAC_PI_2;
-    let spring = |stiffness, reference| with_sdf_extras.then_some(JointSpring { stiffness, reference });
+    let spring = |stiffness, reference| springs.then_some(JointSpring { stiffness, reference });
     let mut v = vec![
         Expected {
             name: "turntable",
@@ -139,7 +144,7 @@ fn expected(with_sdf_extras: bool) -> Vec<Expected> {
             yaw: 0.0,
         },
     ];
-    if with_sdf_extras {
+    if ball {
         v.push(Expected {
             name: "wrist",
             parent: "tool",
@@ -241,9 +246,9 @@ fn through_ron(m: &Model) -> Model {
 }
 
 #[test]
-fn ron_urdf_ron_keeps_every_joint() {
-    let table = expected(false);
-    let m = load(ARM, "arm.ron");
+fn ron_urdf_sdf_ron_keeps_every_joint() {
+    let table = expected(true, false);
+    let m = load(&arm_with_ball(), "arm.ron");
     assert_joints("RON", &m, &table);
     let urdf = bushkit_urdf::export_urdf(&m).unwrap_or_else(|e| panic!("{e}"));
     let imported = bushkit_urdf::import_urdf_str(&urdf, "arm.urdf")
@@ -251,6 +256,13 @@ fn ron_urdf_ron_keeps_every_joint() {
         .model;
     assert_joints("RON -> URDF", &imported, &table);
     assert_joints("RON -> URDF -> RON", &through_ron(&imported), &table);
+    // URDF on to SDFormat and back to RON: the three formats in one chain.
+    let sdf = bushkit_urdf::export_sdf(&imported).unwrap_or_else(|e| panic!("{e}"));
+    let via_sdf = bushkit_urdf::import_sdf_str(&sdf, "arm.sdf")
+        .unwrap_or_else(|e| panic!("{e}\n{sdf}"))
+        .model;
+    assert_joints("RON -> URDF -> SDFormat", &via_sdf, &table);
+    assert_joints("RON -> URDF -> SDFormat -> RON", &through_ron(&via_sdf), &table);
     // The bodies come back where the joints put them.
     for b in &m.bodies {
         let i = imported
@@ -270,7 +282,7 @@ fn ron_urdf_ron_keeps_every_joint() {
 
 #[test]
 fn ron_sdf_ron_keeps_every_joint_with_springs_and_the_ball() {
-    let table = expected(true);
+    let table = expected(true, true);
     let m = load(&arm_sdf(), "arm.ron");
     assert_joints("RON", &m, &table);
     let sdf = bushkit_urdf::export_sdf(&m).unwrap_or_else(|e| panic!("{e}"));
@@ -280,7 +292,7 @@ fn ron_sdf_ron_keeps_every_joint_with_springs_and_the_ball() {
     assert_joints("RON -> SDFormat", &imported, &table);
     let back = through_ron(&imported);
     assert_joints("RON -> SDFormat -> RON", &back, &table);
-    // And on through URDF's cousin once more: SDFormat of the re-read model imports the same.
+    // Once more through SDFormat: the re-read model exports and imports the same.
     let again = bushkit_urdf::export_sdf(&back)
         .and_then(|t| bushkit_urdf::import_sdf_str(&t, "again.sdf"))
         .unwrap_or_else(|e| panic!("{e}"))
@@ -291,27 +303,12 @@ fn ron_sdf_ron_keeps_every_joint_with_springs_and_the_ball() {
 #[test]
 fn what_urdf_cannot_hold_is_an_error_naming_the_joint() {
     // A spring on the shoulder: URDF has none.
-    let with_spring = ARM.replace("// SHOULDER SPRING", "spring: (stiffness: 3, reference: 0.2),");
-    let m = load(&with_spring, "arm.ron");
+    let m = load(&with_springs(ARM), "arm.ron");
     let e = bushkit_urdf::export_urdf(&m)
         .expect_err("URDF has no joint spring")
         .to_string();
     assert!(
         e.contains("joint `shoulder`") && e.contains("URDF has no joint spring"),
-        "{e}"
-    );
-    // The ball wrist: URDF has no ball joint that Drake reads.
-    let m = load(
-        &arm_sdf()
-            .replace("spring: (stiffness: 3, reference: 0.2),", "")
-            .replace("spring: (stiffness: 400, reference: 0.01),", ""),
-        "arm.ron",
-    );
-    let e = bushkit_urdf::export_urdf(&m)
-        .expect_err("URDF has no ball joint")
-        .to_string();
-    assert!(
-        e.contains("joint `wrist`") && e.contains("URDF has no ball joint"),
         "{e}"
     );
 }
