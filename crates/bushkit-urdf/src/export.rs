@@ -194,18 +194,6 @@ fn joint_tree(model: &Model, sdf: bool) -> Result<std::collections::HashMap<&str
                     .into(),
             ));
         }
-        let limits = match j.kind {
-            JointKind::Revolute { limits, .. } | JointKind::Prismatic { limits, .. } => limits,
-            _ => None,
-        };
-        if let Some(l) = limits
-            && !(l[0].is_finite() && l[1].is_finite())
-        {
-            return Err(err(
-                j,
-                format!("limits {l:?} are one-sided; both formats need two finite limits"),
-            ));
-        }
         // The child must be where the joint at zero puts it.
         let world_from_parent = if j.parent == "ground" {
             ModelPose::IDENTITY.to_pose()
@@ -251,22 +239,16 @@ fn rotation_gap(a: rapier3d_f64::glamx::glam::DQuat, b: rapier3d_f64::glamx::gla
     2.0 * d.xyz().length().min(1.0).asin()
 }
 
-/// The joint's type attribute in `format` (`URDF` or `SDFormat`), or why it has none.
-fn joint_type(j: &ModelJoint, sdf: bool) -> Result<&'static str, UrdfError> {
-    Ok(match j.kind {
+/// The joint's type attribute (the same in URDF, where a ball joint is a `<drake:joint>`, and
+/// SDFormat).
+fn joint_type(j: &ModelJoint) -> &'static str {
+    match j.kind {
         JointKind::Fixed => "fixed",
         JointKind::Revolute { limits: Some(_), .. } => "revolute",
         JointKind::Revolute { limits: None, .. } => "continuous",
         JointKind::Prismatic { .. } => "prismatic",
-        JointKind::Spherical if sdf => "ball",
-        JointKind::Spherical => {
-            return Err(export_err(
-                "joint",
-                &j.name,
-                "URDF has no ball joint that Drake reads; export as SDFormat",
-            ));
-        }
-    })
+        JointKind::Spherical => "ball",
+    }
 }
 
 fn joint_axis_limits(j: &ModelJoint) -> (Option<[f64; 3]>, Option<[f64; 2]>) {
@@ -277,7 +259,7 @@ fn joint_axis_limits(j: &ModelJoint) -> (Option<[f64; 3]>, Option<[f64; 2]>) {
 }
 
 fn urdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
-    let kind = joint_type(j, false)?;
+    let kind = joint_type(j);
     if j.spring.is_some() {
         return Err(export_err(
             "joint",
@@ -285,9 +267,15 @@ fn urdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
             "URDF has no joint spring; export as SDFormat (<spring_stiffness>)",
         ));
     }
+    // Drake reads a ball joint in URDF as its custom <drake:joint type="ball">.
+    let element = if j.kind == JointKind::Spherical {
+        "drake:joint"
+    } else {
+        "joint"
+    };
     let _ = writeln!(
         out,
-        "  <joint name=\"{}\" type=\"{kind}\">\n    {}\n    <parent link=\"{}\"/>\n    <child link=\"{}\"/>",
+        "  <{element} name=\"{}\" type=\"{kind}\">\n    {}\n    <parent link=\"{}\"/>\n    <child link=\"{}\"/>",
         xml_escape(&j.name),
         origin(&j.parent_from_joint),
         xml_escape(&j.parent),
@@ -298,22 +286,30 @@ fn urdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
         let _ = writeln!(out, "    <axis xyz=\"{}\"/>", num3(a));
     }
     if let Some(l) = limits {
+        // An infinite side is left out: Drake (and bushkit) read a missing side as no limit.
+        let side = |name: &str, x: f64| {
+            if x.is_finite() {
+                format!(" {name}=\"{}\"", num(x))
+            } else {
+                String::new()
+            }
+        };
         let _ = writeln!(
             out,
-            "    <limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
-            num(l[0]),
-            num(l[1])
+            "    <limit{}{} effort=\"0\" velocity=\"0\"/>",
+            side("lower", l[0]),
+            side("upper", l[1])
         );
     }
     if j.damping != 0.0 {
         let _ = writeln!(out, "    <dynamics damping=\"{}\"/>", num(j.damping));
     }
-    out.push_str("  </joint>\n");
+    let _ = writeln!(out, "  </{element}>");
     Ok(())
 }
 
 fn sdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
-    let kind = joint_type(j, true)?;
+    let kind = joint_type(j);
     let _ = writeln!(
         out,
         "    <joint name=\"{}\" type=\"{kind}\">\n      <parent>{}</parent>\n      <child>{}</child>",
@@ -330,12 +326,14 @@ fn sdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
     if let Some(a) = axis {
         let _ = writeln!(out, "      <axis>\n        <xyz>{}</xyz>", num3(a));
         if let Some(l) = limits {
-            let _ = writeln!(
-                out,
-                "        <limit>\n          <lower>{}</lower>\n          <upper>{}</upper>\n        </limit>",
-                num(l[0]),
-                num(l[1])
-            );
+            // An infinite side is left out (SDFormat's default is no limit).
+            let _ = writeln!(out, "        <limit>");
+            for (name, x) in [("lower", l[0]), ("upper", l[1])] {
+                if x.is_finite() {
+                    let _ = writeln!(out, "          <{name}>{}</{name}>", num(x));
+                }
+            }
+            let _ = writeln!(out, "        </limit>");
         }
         if j.damping != 0.0 || j.spring.is_some() {
             let _ = writeln!(out, "        <dynamics>");
@@ -547,9 +545,10 @@ fn spring_tags(s: &ModelSpring) -> Vec<DrakeTag> {
 ///
 /// # Errors
 /// [`UrdfError::Export`] naming the element for a non-diagonal K or C, a preload, a rest offset,
-/// `lock_rotations`, or a body named `world`/`ground`; for a joint URDF cannot hold (a ball
-/// joint, a joint spring, a joint frame that is not the child's frame, a loop, one-sided limits,
-/// a child away from the joint's zero).
+/// `lock_rotations`, or a body named `world`/`ground`; for a joint URDF cannot hold (a joint
+/// spring, a joint frame that is not the child's frame, a loop, a child away from the joint's
+/// zero). Ball joints are written as Drake's `<drake:joint type="ball">`; a one-sided limit
+/// omits the infinite side (Drake reads a missing `lower`/`upper` as no limit).
 pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
     let plan = plan(model, false)?;
     let mut out = String::new();
@@ -658,8 +657,8 @@ pub fn export_urdf(model: &Model) -> Result<String, UrdfError> {
 /// relative to the child link when it is not the child's frame.
 ///
 /// # Errors
-/// As [`export_urdf`], except that ball joints, joint springs and joint frames away from the
-/// child body's frame are written.
+/// As [`export_urdf`], except that joint springs and joint frames away from the child body's
+/// frame are written.
 pub fn export_sdf(model: &Model) -> Result<String, UrdfError> {
     let plan = plan(model, true)?;
     let mut out = String::new();

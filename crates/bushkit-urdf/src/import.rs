@@ -78,6 +78,7 @@ pub fn import_urdf_str(text: &str, origin: &str) -> Result<Imported, UrdfError> 
             message: e.to_string(),
         })?;
     scan(&mut cx, root);
+    check_drake_joints(&cx, root)?;
 
     let tree = Tree::new(&mut cx, root, &robot)?;
     let frames = drake::frames(&cx, root, &tree.names)?;
@@ -107,25 +108,69 @@ pub fn import_urdf_str(text: &str, origin: &str) -> Result<Imported, UrdfError> 
     })
 }
 
-/// The text with the attributes urdf-rs requires and Drake does not (`<limit velocity>`,
-/// `<safety_controller k_velocity>`) set to 0 where missing. bushkit reads limits itself (from
-/// the original text) and never reads these two values, so nothing changes but the parse.
+/// Whether `n` is a joint: URDF's `<joint>` or Drake's `<drake:joint>`.
+fn is_joint(n: Node<'_, '_>) -> bool {
+    is_urdf(n, "joint") || xml::is_drake(n, "joint")
+}
+
+/// Drake's `<drake:joint>`s: `ball` is read (as urdf-rs's `spherical`), other types are an
+/// error naming the joint (bushkit has no planar or universal joint).
+fn check_drake_joints(cx: &Ctx<'_, '_>, root: Node<'_, '_>) -> Result<(), UrdfError> {
+    for n in root.children().filter(|n| xml::is_drake(*n, "joint")) {
+        let name = n.attribute("name").unwrap_or("");
+        match n.attribute("type") {
+            Some("ball") => {}
+            Some(t) => {
+                return Err(cx.invalid(
+                    Some(n),
+                    "drake:joint",
+                    name,
+                    format!(
+                        "joint type `{t}` is not supported by bushkit (of Drake's custom joints, only `ball`)"
+                    ),
+                ));
+            }
+            None => return Err(cx.invalid(Some(n), "drake:joint", name, "missing attribute `type`")),
+        }
+    }
+    Ok(())
+}
+
+/// The text urdf-rs reads: the attributes it requires and Drake does not (`<limit velocity>`,
+/// `<safety_controller k_velocity>`) set to 0 where missing (bushkit reads limits itself, from
+/// the original text, and never these two values), and Drake's `<drake:joint type="ball">` as
+/// urdf-rs's `<joint type="spherical">`. Positions in messages come from the original text.
 fn with_urdf_rs_attributes(doc: &roxmltree::Document<'_>, text: &str) -> String {
-    let mut inserts: Vec<(usize, &str)> = Vec::new();
-    for j in doc.root_element().children().filter(|n| is_urdf(*n, "joint")) {
+    let mut edits: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+    for j in doc.root_element().children().filter(|n| is_joint(*n)) {
+        if xml::is_drake(j, "joint") {
+            let r = j.range();
+            let qname_len = text[r.start + 1..]
+                .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+                .unwrap_or(0);
+            let qname = &text[r.start + 1..r.start + 1 + qname_len];
+            edits.push((r.start + 1..r.start + 1 + qname_len, "joint".to_owned()));
+            if let Some(t) = j.attribute_node("type") {
+                edits.push((t.range_value(), "spherical".to_owned()));
+            }
+            let close = format!("</{qname}>");
+            if text[r.clone()].ends_with(&close) {
+                edits.push((r.end - close.len()..r.end, "</joint>".to_owned()));
+            }
+        }
         for (element, attribute) in [("limit", "velocity"), ("safety_controller", "k_velocity")] {
             for c in j.children().filter(|c| is_urdf(*c, element)) {
                 if c.attribute(attribute).is_none() {
                     let at = c.range().start + 1 + c.tag_name().name().len();
-                    inserts.push((at, attribute));
+                    edits.push((at..at, format!(" {attribute}=\"0\"")));
                 }
             }
         }
     }
     let mut out = text.to_owned();
-    inserts.sort_by_key(|(at, _)| std::cmp::Reverse(*at));
-    for (at, attribute) in inserts {
-        out.insert_str(at, &format!(" {attribute}=\"0\""));
+    edits.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
+    for (r, with) in edits {
+        out.replace_range(r, &with);
     }
     out
 }
@@ -206,7 +251,7 @@ impl<'r, 'a, 'i> Tree<'r, 'a, 'i> {
             .collect();
         let joint_nodes: HashMap<String, Node<'a, 'i>> = root
             .children()
-            .filter(|n| is_urdf(*n, "joint"))
+            .filter(|n| is_joint(*n))
             .filter_map(|n| n.attribute("name").map(|a| (a.to_owned(), n)))
             .collect();
         let mut names = HashSet::new();
@@ -585,7 +630,9 @@ fn scan(cx: &mut Ctx<'_, '_>, root: Node<'_, '_>) {
     const TOP: [&str; 4] = ["link", "joint", "material", "frame"];
     for n in root.children().filter(Node::is_element) {
         let t = tag(n);
-        let known_drake = xml::is_drake(n, "linear_bushing_rpy") || xml::is_drake(n, "linear_spring_damper");
+        let known_drake = xml::is_drake(n, "linear_bushing_rpy")
+            || xml::is_drake(n, "linear_spring_damper")
+            || xml::is_drake(n, "joint");
         if known_drake || TOP.iter().any(|k| is_urdf(n, k)) {
             match n.tag_name().name() {
                 "link" => scan_link(cx, n),

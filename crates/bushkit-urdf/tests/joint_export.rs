@@ -119,12 +119,20 @@ fn export_error(m: &Model) -> (String, String) {
 }
 
 #[test]
-fn what_urdf_cannot_hold_is_an_error_naming_the_joint() {
+fn what_urdf_cannot_hold_is_an_error_naming_the_joint_and_a_ball_joint_fits() {
+    // A ball joint is not an error: Drake reads it in URDF as <drake:joint type="ball">.
     let mut m = arm();
     m.joints[0].kind = JointKind::Spherical;
-    let (who, why) = export_error(&m);
-    assert_eq!(who, "joint shoulder");
-    assert!(why.contains("ball"), "{why}");
+    let text = export_urdf(&m).expect("ball joints fit URDF");
+    assert!(
+        text.contains("<drake:joint name=\"shoulder\" type=\"ball\">"),
+        "{text}"
+    );
+    let back = bushkit_urdf::import_urdf_str(&text, "ball.urdf").expect("reimport");
+    assert_eq!(
+        back.model.joint("shoulder").expect("shoulder").kind,
+        JointKind::Spherical
+    );
     assert!(export_sdf(&m).is_ok());
 
     let mut m = arm();

@@ -292,3 +292,28 @@ fn the_model_checks_every_joint_whatever_the_front_end() {
     ]);
     assert_eq!(ok.validate_joints(), Ok(()));
 }
+
+#[test]
+fn drakes_urdf_ball_joint_is_read_and_its_other_custom_joints_are_named() {
+    // Drake's URDF ball joint is <drake:joint type="ball"> (its `<joint type="ball">` is refused).
+    let ball = r#"<drake:joint name="shoulder" type="ball"><origin xyz="0 0 0.2"/><parent link="a"/><child link="b"/></drake:joint>"#;
+    let imp = import_urdf_str(&urdf(ball), "ball.urdf").expect("imports");
+    let j = imp.model.joint("shoulder").expect("shoulder");
+    assert_eq!(
+        (j.kind, j.parent.as_str(), j.child.as_str()),
+        (JointKind::Spherical, "a", "b")
+    );
+    assert_eq!(j.parent_from_joint.translation, [0.0, 0.0, 0.2]);
+    assert!(j.source.starts_with("ball.urdf:5:"), "{}", j.source);
+    // The child is posed by the joint: 0.2 m above a (at the origin, a root).
+    assert_eq!(
+        imp.model.body("b").expect("b").assembly_from_body.translation,
+        [0.0, 0.0, 0.2]
+    );
+    let planar = r#"<drake:joint name="p" type="planar"><parent link="a"/><child link="b"/></drake:joint>"#;
+    let e = urdf_err(planar);
+    assert!(
+        e.starts_with("bad.urdf:5: <drake:joint> `p`: joint type `planar` is not supported"),
+        "{e}"
+    );
+}

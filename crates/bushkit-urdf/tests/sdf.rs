@@ -232,7 +232,7 @@ const ARM: &str = r#"<robot name="arm">
     <parent link="l3"/><child link="tool"/>
     <origin xyz="0 0 0.1"/>
     <axis xyz="0 0.6 0.8"/>
-    <limit lower="-0.5" upper="0.5" effort="0" velocity="0"/>
+    <limit upper="0.5"/>
   </joint>
 </robot>"#;
 
@@ -251,12 +251,26 @@ fn urdf_to_sdformat_and_back_keeps_every_joint() {
         }
     );
     assert_eq!(slide.damping, 12.0);
+    // A one-sided limit (no `lower`, as Drake allows) stays one-sided.
+    assert_eq!(
+        urdf.model.joint("wrist").expect("wrist").kind,
+        JointKind::Revolute {
+            axis: [0.0, 0.6, 0.8],
+            limits: Some([f64::NEG_INFINITY, 0.5])
+        }
+    );
     let sdf = export_sdf(&urdf.model).expect("export sdf");
     let back = import_sdf_str(&sdf, "arm.sdf").expect("import sdf");
     assert!(back.warnings.is_empty(), "{:#?}", back.warnings);
     assert_eq!(back.model.joints.len(), urdf.model.joints.len());
     for j in &urdf.model.joints {
         same_joint(j, back.model.joint(&j.name).expect("joint kept"));
+    }
+    // And back to URDF: every joint again.
+    let again =
+        import_urdf_str(&export_urdf(&back.model).expect("export urdf"), "again.urdf").expect("import");
+    for j in &urdf.model.joints {
+        same_joint(j, again.model.joint(&j.name).expect("joint kept"));
     }
     for b in &urdf.model.bodies {
         let c = back.model.body(&b.name).expect("body kept");
@@ -482,7 +496,7 @@ fn ball_and_sprung_prismatic_joints_survive_the_sdformat_round_trip() {
     for j in &first.model.joints {
         same_joint(j, back.model.joint(&j.name).expect("kept"));
     }
-    // URDF has no ball joint Drake reads: an error naming it (the rest of this model fits URDF).
+    // URDF holds the ball as Drake's <drake:joint type="ball"> (the rest of this model fits URDF).
     let ball = urdf_shaped_pendulum(false).replace(
         "  </model>",
         r#"    <link name="bob"><inertial><mass>0.5</mass></inertial></link>
@@ -490,11 +504,15 @@ fn ball_and_sprung_prismatic_joints_survive_the_sdformat_round_trip() {
   </model>"#,
     );
     let m = import_sdf_str(&ball, "ball.sdf").expect("import").model;
-    let e = export_urdf(&m).expect_err("no ball in URDF").to_string();
+    let urdf = export_urdf(&m).expect("a ball joint fits URDF as drake:joint");
     assert!(
-        e.starts_with("cannot export joint `ball`: URDF has no ball joint"),
-        "{e}"
+        urdf.contains("<drake:joint name=\"ball\" type=\"ball\">"),
+        "{urdf}"
     );
+    let back = import_urdf_str(&urdf, "ball.urdf").expect("reimport");
+    for j in &m.joints {
+        same_joint(j, back.model.joint(&j.name).expect("kept"));
+    }
 }
 
 #[test]
