@@ -649,3 +649,12 @@ fn a_world_with_joints_is_not_flattened_without_them() {
     let flat = AssemblyFile::from_model(&m).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(flat.joints.len(), 5);
 }
+
+#[test]
+fn a_file_with_joints_is_written_back_equal() {
+    let a = load(ARM);
+    let text = a.to_ron_string().unwrap_or_else(|e| panic!("{e}"));
+    let again = AssemblyFile::from_ron_str(&text, "again.ron").unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert_eq!(&again, a.file());
+    assert_eq!(again.joints.len(), 5);
+}
