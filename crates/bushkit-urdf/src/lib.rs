@@ -22,8 +22,9 @@
 //!   joint tree at zero joint values; massless links merge into what they are welded to, a
 //!   massless root is the fixed base (a warning: Drake leaves it free until welded), any other
 //!   massless link is an error saying why; `floating` joints leave bodies free; `fixed`,
-//!   `revolute`, `continuous`, `prismatic` joints become the model's [`ModelJoint`]s with their
-//!   limits and `<dynamics damping>` (friction is a warning); an undeclared `drake:` prefix is
+//!   `revolute`, `continuous`, `prismatic` joints and Drake's `<drake:joint type="ball">` become
+//!   the model's [`ModelJoint`]s with their limits (a missing side is no limit, as in Drake) and
+//!   `<dynamics damping>` (friction is a warning); an undeclared `drake:` prefix is
 //!   read as Drake's namespace (a warning); Drake's bushings and springs become bushkit's with
 //!   diagonal K and C in the order (x, y, z, rx, ry, rz) = (force stiffness, torque stiffness).
 //!   Gravity is (0, 0, −9.81) m/s². Everything not read (`mimic`, `safety_controller`,
@@ -38,9 +39,9 @@
 //!   itself, …): errors name the joint and its `file:line:col`.
 //! * **Export** ([`export_urdf`], [`export_sdf`]): a [`bushkit_model::Model`] as links on
 //!   its joints (free bodies on floating joints) (URDF) or posed links (SDFormat 1.9, which Drake loads with the poses;
-//!   Drake's URDF parser drops floating-joint origins). Joint damping is written to both,
-//!   joint springs and joint frames away from the child link only to SDFormat (URDF export
-//!   refuses them, naming the joint).
+//!   Drake's URDF parser drops floating-joint origins). Joint damping is written to both, ball
+//!   joints to URDF as `<drake:joint type="ball">`; joint springs and joint frames away from
+//!   the child link only to SDFormat (URDF export refuses them, naming the joint).
 //!
 //! ## Drake's bushing and bushkit's
 //!
