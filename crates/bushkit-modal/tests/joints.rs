@@ -622,6 +622,23 @@ fn arm_with_joint_spring_on_a_compliant_base_matches_a_hand_potential() {
             l
         );
     }
+    // K_r is −∂Q/∂θ: central differences of the generalized force along each joint coordinate,
+    // moved by exact forward kinematics (`perturbed_coordinates`), give its columns (measured
+    // 6e-10 of each column at h = 1e-6).
+    let h = 1e-6;
+    for k in 0..red.n() {
+        let mut d = DVector::zeros(red.n());
+        d[k] = h;
+        let plus = generalized_residual(&built.world, &lin.perturbed_coordinates(&eq, &d)).expect("Q+");
+        let minus = generalized_residual(&built.world, &lin.perturbed_coordinates(&eq, &(-&d))).expect("Q-");
+        let column = -(plus - minus) / (2.0 * h);
+        let err = (&column - red.k.column(k)).amax();
+        assert!(
+            err < 1e-8 * red.k.column(k).amax(),
+            "column {k}: {column} vs {}",
+            red.k.column(k)
+        );
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
