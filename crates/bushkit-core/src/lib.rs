@@ -1,8 +1,11 @@
 //! # bushkit-core
 //!
 //! Massless force elements for rapier3d-f64 — the six-component linear [`Bushing`] and the
-//! point-to-point [`LinearSpring`] — and a [`World`] that owns the explicit step loop rapier lacks
-//! (reset user forces, apply every element, step with `num_solver_iterations = 1`).
+//! point-to-point [`LinearSpring`] — and a [`World`] that owns the step loop rapier lacks: explicit
+//! (reset user forces, apply every element, step with `num_solver_iterations = 1`) or implicit
+//! ([`Integrator::Implicit`]: a linearly implicit trapezoid on the elements' exact Jacobians, for
+//! stiff elements at robot time steps). [`tree`] gives the minimal coordinates of rapier's joints
+//! (the joint tree), used by the implicit step and by the linearization in bushkit-modal.
 //!
 //! Every element gives its wrench, its energy and its exact Jacobians from one generic
 //! implementation (`f64` for stepping, dual numbers for the Jacobians): see [`element`].
@@ -30,8 +33,9 @@ pub use set::{ElementHandle, ElementSet};
 pub use spring::{LinearSpring, LinearSpringBuilder};
 pub use tree::{Coordinate, CoordinateKind, JointKind, JointTree, TreeError};
 pub use world::{
-    BushingHandle, BushingSet, CustomElementSet, DampingVelocity, Energy, LinearSpringHandle,
-    LinearSpringSet, Prescribed, StabilityEstimate, TimeStepPolicy, World, WorldOptions,
+    BushingHandle, BushingSet, CustomElementSet, DampingVelocity, Energy, ImplicitAccuracy,
+    Integrator, LinearSpringHandle, LinearSpringSet, Prescribed, StabilityEstimate, TimeStepPolicy,
+    World, WorldOptions,
 };
 
 /// rapier3d-f64, re-exported so users get the exact version bushkit is built on.
