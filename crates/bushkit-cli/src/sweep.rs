@@ -187,10 +187,13 @@ fn sweep_one(
                 plan.freqs_hz.clone(),
             );
             spec.dt = plan.dt;
-            if plan.integrator == IntegratorChoice::Implicit {
-                bail!(
-                    "--integrator implicit: this build of bushkit-sweep has no implicit time-domain sweep yet"
-                );
+            spec.integrator = plan.integrator.core();
+            if let (IntegratorChoice::Implicit, Some(dt)) = (plan.integrator, plan.dt) {
+                let mut world = loaded.build()?.world;
+                world.set_dt(dt);
+                if let Some(w) = world.implicit_accuracy().warning() {
+                    eprintln!("warning: {w}");
+                }
             }
             let factory = || loaded.build().map(|b| b.world);
             let start = Instant::now();

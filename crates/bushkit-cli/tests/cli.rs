@@ -808,6 +808,34 @@ fn simulate_damped_sdof_matches_the_exact_response_and_balances_energy() {
     }
 }
 
+/// `--set` reaches the simulation: with `zeta=0` the single degree of freedom is undamped,
+/// u(t) = δ·(1 − cos ωt), and nothing is dissipated.
+#[test]
+fn simulate_applies_set_to_a_ron_file() {
+    let t = 0.3;
+    let omega = 1000.0_f64.sqrt();
+    let delta = G / 1000.0;
+    let dt = 1e-4;
+    let s = simulate_json(&[
+        &data("sdof.assembly.ron"),
+        "--duration",
+        "0.3",
+        "--dt",
+        "1e-4",
+        "--integrator",
+        "implicit",
+        "--set",
+        "zeta=0",
+    ]);
+    let u = delta * (1.0 - (omega * t).cos());
+    let h = omega * dt;
+    // The trapezoid's phase error ω·t·(ω·dt)²/12 times the amplitude δ.
+    let tol = delta * omega * t * h * h / 12.0;
+    let y = com(&s, 0)[1];
+    assert!(((1.0 - y) - u).abs() < tol, "u {} vs {u}", 1.0 - y);
+    assert_eq!(num(&s, &["energy", "dissipated_j"]), 0.0);
+}
+
 /// A pendulum (URDF, SDFormat, and the URDF exported to RON) released horizontally: a quarter period of a 90° swing is
 /// √(L_eq/g)·K(sin 45°), L_eq = I_pivot/(m·L), with K the complete elliptic integral (by the
 /// arithmetic-geometric mean); at the bottom ½·I_pivot·ω² = m·g·L.
@@ -1024,4 +1052,85 @@ fn modes_of_a_urdf_export_are_the_ron_modes() {
     for (x, y) in a.iter().zip(&b) {
         assert!((x - y).abs() <= 1e-9 * x, "{x} Hz vs {y} Hz");
     }
+}
+
+/// The time-domain sweep takes --integrator and --dt: the implicit sweep of the single degree
+/// of freedom at dt = 1 ms has the analytic base-excitation transmissibility
+/// √((1 + (2ζr)²)/((1 − r²)² + (2ζr)²)), r = f/f0, f0 = √(k/m)/2π = 5.033 Hz, ζ = 0.1, to 0.5 %
+/// (the trapezoid's period error at the 5 Hz mode is (ω·dt)²/12 = 8·10⁻⁵).
+#[test]
+fn implicit_time_sweep_matches_the_analytic_sdof() {
+    let out = ok(&[
+        "sweep",
+        &data("sdof.assembly.ron"),
+        "--input",
+        "ground",
+        "--output",
+        "mass",
+        "--channel",
+        "y",
+        "--freqs",
+        "2,5,10",
+        "--method",
+        "time",
+        "--integrator",
+        "implicit",
+        "--dt",
+        "1e-3",
+        "--json",
+    ]);
+    let v = json(&out);
+    let points = v["points"].as_array().expect("points");
+    assert_eq!(points.len(), 3);
+    let f0 = 1000.0_f64.sqrt() / std::f64::consts::TAU;
+    for p in points {
+        let f = p["freq_hz"].as_f64().expect("f");
+        let r = f / f0;
+        let zr = 2.0 * 0.1 * r;
+        let exact = ((1.0 + zr * zr) / ((1.0 - r * r).powi(2) + zr * zr)).sqrt();
+        let tr = p["tr_harmonic"].as_f64().expect("tr");
+        assert!((tr - exact).abs() < 5e-3 * exact, "{f} Hz: TR {tr} vs {exact}");
+        assert_eq!(p["dt_s"].as_f64(), Some(1e-3));
+    }
+    // A step too coarse for accuracy is run, with the period-error warning; --dt on a linear
+    // sweep is refused.
+    let o = bushkit(&[
+        "sweep",
+        &data("sdof.assembly.ron"),
+        "--input",
+        "ground",
+        "--output",
+        "mass",
+        "--channel",
+        "y",
+        "--freqs",
+        "2",
+        "--method",
+        "time",
+        "--integrator",
+        "implicit",
+        "--dt",
+        "0.02",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("period error"), "{}", stderr(&o));
+    let err = fails(
+        &[
+            "sweep",
+            &data("sdof.assembly.ron"),
+            "--input",
+            "ground",
+            "--output",
+            "mass",
+            "--channel",
+            "y",
+            "--dt",
+            "1e-3",
+        ],
+        1,
+    );
+    assert!(
+        err.contains("--dt and --integrator apply to time-domain sweeps"),
+        "{err}"
+    );
 }
