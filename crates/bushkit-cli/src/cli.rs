@@ -224,9 +224,19 @@ rotation vector [rad] (columns `<body>.x`, `<body>.y`, `<body>.z`, `<body>.rx`, 
 `<body>.rz`), at the start and every --every N steps (default 1) or every --sample-dt seconds \
 (rounded to a whole number of steps). --json prints the summary as JSON instead of the text, \
 with the final state of every free body. A divergence (non-finite state, velocity cap) stops \
-the run with the body and the time.",
+the run with the body and the time.
+
+--assemble first closes the model's loops: the pose nearest the file's that minimises the \
+elements' elastic energy over the joint coordinates, gravity off (bushkit_modal::assemble, a \
+Levenberg-Marquardt descent on the energy), then starts there at rest. It prints the elastic \
+energy before and after [J], the largest remaining bushing deflection [m] and the joints left \
+outside their limits (limits are not enforced by the assembly). Without --assemble, a model \
+whose elastic energy at the file's pose exceeds its weight times its size (total weight × the \
+extent of the bodies' centres of mass, or 1 J) gets a warning suggesting it; the run still \
+starts from the file's pose.",
         after_long_help = "\
 Examples:
+  bushkit simulate StrandbeestBushings.urdf --assemble --duration 1 --dt 1e-3 --integrator implicit
   bushkit simulate assets/spine.assembly.ron --duration 0.5 --json
   bushkit simulate robot.urdf --duration 1 --dt 1e-3 --integrator implicit --csv run.csv --sample-dt 0.01
   bushkit simulate arm.sdf --duration 2 --gravity off"
@@ -320,6 +330,11 @@ pub struct SimulateArgs {
     /// Print the summary as JSON instead of the text.
     #[arg(long)]
     pub json: bool,
+
+    /// Close the loops first: start from the pose of least elastic energy nearest the file's
+    /// (gravity off), at rest.
+    #[arg(long)]
+    pub assemble: bool,
 }
 
 /// The assembly file and parameter changes every command takes.

@@ -81,7 +81,29 @@ struct Summary {
     stepping_time_s: f64,
     steps_per_second: f64,
     energy: Balance,
+    /// `--assemble`: the loop closure before the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    assembly: Option<AssemblyJson>,
     bodies: Vec<BodyJson>,
+}
+
+/// What `--assemble` did.
+#[derive(Clone, Debug, Serialize)]
+struct AssemblyJson {
+    /// Elastic energy at the file's pose \[J\].
+    energy_before_j: f64,
+    /// Elastic energy at the assembled pose \[J\].
+    energy_after_j: f64,
+    /// The bushing with the largest translational deflection and that deflection \[m\].
+    largest_deflection: Option<(String, f64)>,
+    /// Largest rotational bushing deflection \[rad\].
+    largest_rotation_rad: f64,
+    /// Largest generalized force left [N, N·m].
+    residual: f64,
+    /// Iterations of the descent.
+    iterations: usize,
+    /// Joints outside their limits: (joint, position, [lower, upper]) [rad or m].
+    limit_violations: Vec<(String, f64, [f64; 2])>,
 }
 
 /// Runs the command.
@@ -109,6 +131,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let options = world_options(args.time.integrator)?;
     let built = loaded.build_with(options)?;
     let mut world = built.world;
+    let assembly = if args.assemble {
+        Some(assemble_world(&mut world)?)
+    } else {
+        warn_open_loops(&world);
+        None
+    };
 
     let (dt, dt_default) = match dt_arg {
         Some(dt) => (dt, false),
@@ -205,6 +233,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             unaccounted_j: last.total() + dissipated - initial.total(),
             exchanged_j: exchanged,
         },
+        assembly,
         bodies: bodies
             .iter()
             .map(|(name, h)| body_json(&world, name, *h))
@@ -222,6 +251,75 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         eprintln!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// `--assemble`: move the world to its pose of least elastic energy (loops closed, gravity off,
+/// at rest) and say what changed on stderr.
+fn assemble_world(world: &mut World) -> Result<AssemblyJson> {
+    let t0 = Instant::now();
+    let a = bushkit_modal::assemble(world, &bushkit_modal::AssembleOptions::default())
+        .context("--assemble: cannot close the loops")?;
+    a.equilibrium.apply_to(world);
+    let (name, dx) = a
+        .largest_deflection
+        .clone()
+        .map_or((String::from("-"), 0.0), |(n, d)| (n, d));
+    eprintln!(
+        "assembled in {} iterations ({:.2} s): elastic energy {:.6e} J -> {:.6e} J, largest bushing \
+         deflection {dx:.3e} m (`{name}`), {:.3e} rad, generalized force left {:.3e}{}",
+        a.equilibrium.iterations,
+        t0.elapsed().as_secs_f64(),
+        a.energy_before,
+        a.energy_after,
+        a.largest_rotation,
+        a.equilibrium.residual,
+        if a.converged {
+            ""
+        } else {
+            " (stalled at rounding level)"
+        }
+    );
+    for v in &a.limit_violations {
+        eprintln!(
+            "warning: after assembly, joint `{}` is at {:.6} outside its limits [{}, {}] (not enforced)",
+            v.joint, v.value, v.limits[0], v.limits[1]
+        );
+    }
+    Ok(AssemblyJson {
+        energy_before_j: a.energy_before,
+        energy_after_j: a.energy_after,
+        largest_deflection: a.largest_deflection,
+        largest_rotation_rad: a.largest_rotation,
+        residual: a.equilibrium.residual,
+        iterations: a.equilibrium.iterations,
+        limit_violations: a
+            .limit_violations
+            .into_iter()
+            .map(|v| (v.joint, v.value, v.limits))
+            .collect(),
+    })
+}
+
+/// Without `--assemble`: a warning when the elastic energy at the file's pose exceeds the weight
+/// times the size (total weight × the extent of the dynamic bodies' centres of mass, at least
+/// 1 J), the sign of loops left open.
+fn warn_open_loops(world: &World) {
+    let elastic = world.energy().elastic;
+    let mut weight = 0.0;
+    let (mut lo, mut hi) = (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY));
+    for (_, rb) in world.physics.bodies.iter().filter(|(_, rb)| rb.is_dynamic()) {
+        weight += rb.mass() * world.options().gravity.length();
+        lo = lo.min(rb.center_of_mass());
+        hi = hi.max(rb.center_of_mass());
+    }
+    let size = if hi.x >= lo.x { (hi - lo).length() } else { 0.0 };
+    let scale = (weight * size).max(1.0);
+    if elastic > scale {
+        eprintln!(
+            "warning: the elements store {elastic:.3e} J at the file's pose, more than the weight × size \
+             {scale:.3e} J (loops left open?); --assemble starts from the pose of least elastic energy"
+        );
+    }
 }
 
 /// The world options of an integrator (gravity comes from the model).

@@ -21,12 +21,14 @@
 //! all for a [`bushkit_model::Model`]: build, operating point, linearization, modes, descriptions.
 
 pub mod analysis;
+pub mod assemble;
 pub mod classify;
 pub mod error;
 pub mod linear;
 pub mod modes;
 pub mod reduction;
 
+pub use assemble::{AssembleOptions, Assembly, LimitViolation, assemble};
 pub use analysis::{Analysis, AnalysisError, analyze, classify_options};
 pub use classify::{
     Axes, ClassifyOptions, DirectionShares, ModeDescription, Motion, describe, describe_mode,
