@@ -702,13 +702,14 @@ impl Resolver<'_> {
                         units("N·m·s/rad", "N·s/m")
                     ),
                 );
-            } else if c != 0.0 && !coordinate {
+            } else if c != 0.0 && !coordinate && !matches!(j.kind, CJointKind::Ball) {
                 let label = kind.map_or("", |k| k.label());
                 self.error(
                     j.damping.loc,
                     format!(
-                        "{what}: a {label} joint has no coordinate to damp, damping must be 0, got {c} \
-                         (only revolute, continuous and prismatic joints have one)"
+                        "{what}: a {label} joint has nothing to damp, damping must be 0, got {c} \
+                         (revolute, continuous and prismatic joints damp their coordinate, ball \
+                         joints their relative rotation)"
                     ),
                 );
             }

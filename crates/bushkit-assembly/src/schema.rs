@@ -466,7 +466,8 @@ pub struct Joint {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub child_at: Option<Pose>,
     /// Viscous damping on the joint coordinate, N·s/m (prismatic) or N·m·s/rad (revolute),
-    /// ≥ 0; only joints with one coordinate (revolute, continuous, prismatic) may have it.
+    /// ≥ 0; on a ball joint, N·m·s/rad on the relative angular velocity (all three rotations,
+    /// as Drake's ball joint); a fixed joint may not have it.
     #[serde(default, skip_serializing_if = "zero")]
     pub damping: Value,
     /// A linear spring on the joint coordinate (revolute, continuous, prismatic only).

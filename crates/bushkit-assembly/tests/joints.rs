@@ -466,9 +466,9 @@ fn bad_joints_are_errors_at_their_positions() {
         ),
         (
             "kind: Ball,",
-            "kind: Ball, damping: 0.5,",
+            "kind: Fixed, damping: 0.5,",
             "0.5",
-            &["joint `j3`: a ball joint has no coordinate to damp, damping must be 0, got 0.5"],
+            &["joint `j3`: a fixed joint has nothing to damp, damping must be 0, got 0.5"],
         ),
         (
             r#"parent: "b", child: "c""#,

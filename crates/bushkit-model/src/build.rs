@@ -100,7 +100,7 @@ impl Model {
     ///
     /// # Errors
     /// If the core rejects a body or an element, located at its definition; a spring or damping
-    /// on a fixed or ball joint, naming the joint.
+    /// on a fixed joint or a spring on a ball joint, naming the joint.
     pub fn build_with(&self, options: WorldOptions) -> Result<Built, ModelError> {
         self.validate_joints()?;
         let mut world = World::new(WorldOptions {

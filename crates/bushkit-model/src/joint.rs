@@ -165,9 +165,10 @@ impl ModelJoint {
     /// zero damping). See [`JointSpringElement`] for what it is.
     ///
     /// # Errors
-    /// [`ModelError::Core`] naming the joint (an `InvalidParameter` of the core) when a fixed or
-    /// ball joint has a spring or damping (neither has one coordinate to act on), or when the
-    /// stiffness or damping is negative or not finite.
+    /// [`ModelError::Core`] naming the joint (an `InvalidParameter` of the core) when a fixed
+    /// joint has a spring or damping, a ball joint has a spring (neither has one coordinate to act
+    /// on; a ball joint's damping is the isotropic rotational damper of [`JointSpringElement`]),
+    /// or when the stiffness or damping is negative or not finite.
     pub fn spring_element(
         &self,
         parent: RigidBodyHandle,
@@ -196,22 +197,33 @@ impl ModelJoint {
                 return Err(invalid(format!("joint spring {what} {v} is not finite")));
             }
         }
-        // The one component of the bushing the coordinate drives, and frame A at the reference.
-        let (component, frame_a) = match self.kind {
-            JointKind::Revolute { .. } => (3, f1 * DPose3::from_rotation(DQuat::from_rotation_x(reference))),
-            JointKind::Prismatic { .. } => (0, f1 * DPose3::from_translation(DVec3::X * reference)),
+        // The components of the bushing the joint drives, and frame A at the reference: the one
+        // coordinate of a revolute (rx) or prismatic (x) joint, the three rotations of a ball
+        // joint's damper (it has no spring: JointSpring is one scalar coordinate).
+        let (components, frame_a): (&[usize], DPose3) = match self.kind {
+            JointKind::Revolute { .. } => (
+                &[3],
+                f1 * DPose3::from_rotation(DQuat::from_rotation_x(reference)),
+            ),
+            JointKind::Prismatic { .. } => (&[0], f1 * DPose3::from_translation(DVec3::X * reference)),
+            JointKind::Spherical if self.spring.is_none() => (&[3, 4, 5], f1),
             JointKind::Fixed | JointKind::Spherical => {
+                let what = if self.kind == JointKind::Fixed {
+                    "a fixed joint has no coordinate for a spring or damper"
+                } else {
+                    "a ball joint has no single coordinate for a spring (its damping is isotropic)"
+                };
                 return Err(invalid(format!(
-                    "a {} joint has no single coordinate for a spring or damper (stiffness {k}, damping {}); \
-                     use a bushing between the two bodies instead",
-                    self.kind.label(),
+                    "{what} (stiffness {k}, damping {}); use a bushing between the two bodies instead",
                     self.damping
                 )));
             }
         };
         let one = |x: f64| {
             let mut m = Matrix6::zeros();
-            m[(component, component)] = x;
+            for &i in components {
+                m[(i, i)] = x;
+            }
             m
         };
         let bushing = BushingBuilder::new(Some(parent), Some(child))
@@ -253,6 +265,16 @@ pub const JOINT_SPRING_KIND: &str = "joint spring";
 /// to half a turn from the reference. Past it the rotation vector wraps (to `q − reference − 2π`,
 /// see the bushing's §4), so the spring pulls the short way round: there is no turn counting.
 /// For a prismatic joint the translation is exactly `(q − reference, 0, 0)` at any q.
+///
+/// A ball joint has no spring (its [`JointSpring`] would be one scalar coordinate); its damping
+/// `c` is the bushing between the two joint frames with K = 0 and C = c·I on the three rotations
+/// `(rx, ry, rz)`, Drake's reading of `<dynamics><damping>` on a ball joint (its `BallRpyJoint`
+/// damping, `τ = −c·ω` with ω the angular velocity of the child's joint frame relative to the
+/// parent's). The bushing's couple on the child is `−c·J_l⁻ᵀ(θ)·J_l⁻¹(θ)·w` (bushing §5–6, θ the
+/// joint's rotation vector, w the relative angular velocity): exactly `−c·w` when the joint is
+/// at its zero rotation (the two frames aligned, as in a linearization about the file's pose) or
+/// when w is along θ, and `−c·w·(1 + O(|θ|²))` otherwise (J_lᵀJ_l = I + O(|θ|²)); it dissipates
+/// `c·|J_l⁻¹w|² ≥ 0` at any rotation.
 ///
 /// Its [`kind`](ForceElement::kind) is [`JOINT_SPRING_KIND`], its name the joint's; it lives in
 /// the world's custom set (`World::custom`), so [`Model::from_world`](crate::Model::from_world)

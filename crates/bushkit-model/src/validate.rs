@@ -31,7 +31,8 @@ impl Model {
     /// * limits that are NaN or have lower > upper;
     /// * a spring on a fixed or ball joint (they have no single coordinate), a spring with a
     ///   negative or non-finite stiffness or a non-finite reference;
-    /// * a negative or non-finite damping, or damping on a fixed or ball joint;
+    /// * a negative or non-finite damping, or damping on a fixed joint (a ball joint's damping is
+    ///   an isotropic rotational damper, see [`crate::JointSpringElement`]);
     /// * a body that is the child of two joints;
     /// * a loop of joints (also through the ground): bushkit's joints form a tree, and a loop
     ///   is closed with a bushing instead (as Drake's Strandbeest closes its linkage).
@@ -213,13 +214,12 @@ fn check_kind(j: &ModelJoint) -> Result<(), ModelError> {
     if !j.damping.is_finite() || j.damping < 0.0 {
         return Err(defect(j, format!("damping {} must be finite and ≥ 0", j.damping)));
     }
-    if j.damping != 0.0 && matches!(j.kind, JointKind::Fixed | JointKind::Spherical) {
+    if j.damping != 0.0 && j.kind == JointKind::Fixed {
         return Err(defect(
             j,
             format!(
-                "a {} joint has no single coordinate for a damper (damping {} given); use a bushing \
-                 with rotational damping between the two bodies instead",
-                j.kind.label(),
+                "a fixed joint has no single coordinate for a damper (damping {} given); use a bushing \
+                 with damping between the two bodies instead",
                 j.damping
             ),
         ));

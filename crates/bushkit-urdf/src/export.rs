@@ -351,6 +351,14 @@ fn sdf_joint(out: &mut String, j: &ModelJoint) -> Result<(), UrdfError> {
             let _ = writeln!(out, "        </dynamics>");
         }
         let _ = writeln!(out, "      </axis>");
+    } else if j.kind == JointKind::Spherical && j.damping != 0.0 && j.spring.is_none() {
+        // SDFormat gives a ball joint no axis, but Drake reads the damping of a ball joint from
+        // its first <axis> (the direction is unused: the damper acts on all three rotations).
+        let _ = writeln!(
+            out,
+            "      <axis>\n        <xyz>0 0 1</xyz>\n        <dynamics>\n          <damping>{}</damping>\n        </dynamics>\n      </axis>",
+            num(j.damping)
+        );
     } else if j.damping != 0.0 || j.spring.is_some() {
         return Err(export_err(
             "joint",

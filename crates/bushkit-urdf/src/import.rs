@@ -896,7 +896,8 @@ fn limit_attr(
 
 /// `<dynamics damping>` of a revolute, continuous or prismatic joint (N·m·s/rad or N·s/m, as
 /// Drake reads it); on a fixed joint a nonzero value is a warning (Drake ignores it too); on a
-/// ball joint it is kept, and rejected by the joint validation (bushkit has no ball damper).
+/// ball joint (Drake's `<drake:joint type="ball">`) it is the isotropic rotational damper Drake
+/// reads there (N·m·s/rad on the relative angular velocity).
 fn joint_damping(
     cx: &mut Ctx<'_, '_>,
     node: Option<Node<'_, '_>>,

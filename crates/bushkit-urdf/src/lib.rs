@@ -40,7 +40,9 @@
 //! * **Export** ([`export_urdf`], [`export_sdf`]): a [`bushkit_model::Model`] as links on
 //!   its joints (free bodies on floating joints) (URDF) or posed links (SDFormat 1.9, which Drake loads with the poses;
 //!   Drake's URDF parser drops floating-joint origins). Joint damping is written to both, ball
-//!   joints to URDF as `<drake:joint type="ball">`; joint springs and joint frames away from
+//!   joints to URDF as `<drake:joint type="ball">` (with `<dynamics damping>`, which Drake
+//!   reads), a ball joint's damping to SDFormat in its first `<axis>` (where Drake reads it;
+//!   the damper is isotropic, `τ = −c·ω`, see [`bushkit_model::JointSpringElement`]); joint springs and joint frames away from
 //!   the child link only to SDFormat (URDF export refuses them, naming the joint).
 //!
 //! ## Drake's bushing and bushkit's

@@ -55,7 +55,8 @@ pub fn import_sdf_file(path: impl AsRef<Path>) -> Result<Imported, UrdfError> {
 ///   `world`, links or frames; the joint frame is the `<pose>` (relative to the child by
 ///   default); `<axis><xyz expressed_in>` (joint frame by default; SDFormat 1.6's
 ///   `use_parent_model_frame`), `<limit><lower><upper>`, `<dynamics><damping><spring_stiffness>
-///   <spring_reference>`. A fixed joint from `world` to a link with mass makes it a fixed body.
+///   <spring_reference>`; a ball joint's `<axis><dynamics><damping>` is its isotropic
+///   rotational damper (Drake's reading; the axis direction is unused). A fixed joint from `world` to a link with mass makes it a fixed body.
 ///   `<static>true</static>` welds every link (only fixed joints are allowed, as in Drake).
 /// * Drake's `<drake:linear_bushing_rpy>` (frames by name: `<frame>`s, links, joints) and
 ///   `<drake:linear_spring_damper>`.
