@@ -20,7 +20,7 @@ use std::time::Instant;
 
 use bushkit::assembly::Assembly;
 use bushkit::core::World;
-use bushkit::core::world::Integrator;
+use bushkit::core::world::{Integrator, JacobianRefresh};
 use bushkit::modal::{Axis, Equilibrium, linearize};
 use bushkit::sweep::{LinearResponse, OutputPoint, TimeSweepSpec, time_sweep};
 use divan::Bencher;
@@ -76,9 +76,19 @@ fn spine_explicit_step(bencher: Bencher) {
     bencher.bench_local(|| w.step().expect("step"));
 }
 
+/// The implicit step with the default [`JacobianRefresh`] (frozen Jacobians and factors between
+/// refreshes; the spine at this amplitude refreshes every `max_steps`).
 #[divan::bench]
 fn spine_implicit_step(bencher: Bencher) {
     let mut w = spine_moving(Integrator::Implicit, 1e-3);
+    bencher.bench_local(|| w.step().expect("step"));
+}
+
+/// The implicit step with the Jacobians and the factorization refreshed every step.
+#[divan::bench]
+fn spine_implicit_step_exact(bencher: Bencher) {
+    let mut w = spine_moving(Integrator::Implicit, 1e-3);
+    w.set_jacobian_refresh(JacobianRefresh::EveryStep);
     bencher.bench_local(|| w.step().expect("step"));
 }
 
@@ -144,10 +154,12 @@ fn strandbeest_run() {
     );
 }
 
-/// The spine's time-domain sweep with each integrator: TR errors and wall time.
+/// The spine's time-domain sweep with each integrator: TR errors and wall time, at a small
+/// amplitude (0.01 m/s², where the explicit reference agrees with the linear response, so the
+/// criterion is the linear response) and at the paper's 1.15 m/s² (nonlinear: the criterion is the
+/// explicit run at 1e-4 s).
 fn spine_sweep_table() {
     let asm = Assembly::from_file(SPINE).expect("spine asset loads");
-    let factory = || asm.build().map(|b| b.world);
     let built = asm.build().expect("spine builds");
     let eq = Equilibrium::current(&built.world, false);
     let lin = linearize(&built.world, &eq).expect("linearize");
@@ -168,21 +180,32 @@ fn spine_sweep_table() {
             tr.iter().map(|c| c.norm()).collect()
         })
         .collect();
-    let run = |integrator: Integrator, dt: Option<f64>| -> (Vec<Vec<f64>>, f64, f64) {
+    let run = |amplitude: f64,
+               integrator: Integrator,
+               refresh: JacobianRefresh,
+               dt: Option<f64>|
+     -> Result<(Vec<Vec<f64>>, f64, f64), String> {
+        let factory = || {
+            asm.build().map(|b| {
+                let mut w = b.world;
+                w.set_jacobian_refresh(refresh);
+                w
+            })
+        };
         let t0 = Instant::now();
         let mut simulated = 0.0;
         let mut trs = Vec::new();
         for &ax in &channels {
-            let mut s = TimeSweepSpec::new("ground", ax, "head", ax, 1.15, freqs.clone());
+            let mut s = TimeSweepSpec::new("ground", ax, "head", ax, amplitude, freqs.clone());
             s.progress = false;
             s.integrator = integrator;
             s.dt = dt;
-            let pts = time_sweep(&factory, &lin, &eq, &s).expect("sweep");
+            let pts = time_sweep(&factory, &lin, &eq, &s).map_err(|e| format!("{e}"))?;
             simulated += pts.iter().map(|p| p.periods as f64 / p.freq_hz).sum::<f64>();
             trs.push(pts.iter().map(|p| p.tr_harmonic).collect());
         }
         let wall = t0.elapsed().as_secs_f64();
-        (trs, wall, simulated)
+        Ok((trs, wall, simulated))
     };
     let worst = |a: &[Vec<f64>], b: &[Vec<f64>]| -> f64 {
         a.iter()
@@ -191,34 +214,50 @@ fn spine_sweep_table() {
             .map(|(x, y)| (x - y).abs() / y)
             .fold(0.0, f64::max)
     };
-    println!(
-        "spine time-domain sweep, ground → head, 1.15 m/s², {} frequencies × 3 channels (first-harmonic TR; \
-         wall time with rayon over the frequencies)",
-        freqs.len()
-    );
-    println!(
-        "  integrator        dt[s]   max err vs linear  vs explicit 1e-4   wall[s]  simulated[s]  wall/simulated"
-    );
-    let (reference, wall, sim) = run(Integrator::Explicit, Some(1e-4));
-    println!(
-        "  explicit       1.0e-4      {:8.3} %            -         {wall:8.2}  {sim:10.1}  {:.4}",
-        100.0 * worst(&reference, &linear),
-        wall / sim
-    );
-    let (tr, wall, sim) = run(Integrator::Explicit, None);
-    println!(
-        "  explicit   modal limit    {:8.3} %       {:8.3} %   {wall:8.2}  {sim:10.1}  {:.4}",
-        100.0 * worst(&tr, &linear),
-        100.0 * worst(&tr, &reference),
-        wall / sim
-    );
-    for dt in [5e-4, 1e-3, 1.25e-3, 1.5e-3, 2e-3, 2.5e-3] {
-        let (tr, wall, sim) = run(Integrator::Implicit, Some(dt));
+    let exact = JacobianRefresh::EveryStep;
+    let frozen = JacobianRefresh::default();
+    let dts: &[f64] = match std::env::var("BUSHKIT_BENCH_DTS") {
+        Ok(v) => &v
+            .split(',')
+            .filter_map(|x| x.trim().parse().ok())
+            .collect::<Vec<f64>>()
+            .leak()[..],
+        Err(_) => &[1e-3, 1.1e-3, 1.25e-3, 1.4e-3, 1.5e-3, 2e-3, 2.5e-3],
+    };
+    for amplitude in [0.01, 1.15] {
         println!(
-            "  implicit       {dt:.2e}    {:8.3} %       {:8.3} %   {wall:8.2}  {sim:10.1}  {:.4}",
-            100.0 * worst(&tr, &linear),
-            100.0 * worst(&tr, &reference),
+            "spine time-domain sweep, ground → head, {amplitude} m/s², {} frequencies × 3 channels \
+             (first-harmonic TR; wall time with rayon over the frequencies)",
+            freqs.len()
+        );
+        println!(
+            "  integrator  Jacobians        dt[s]   max err vs linear  vs explicit 1e-4   wall[s]  simulated[s]  wall/simulated"
+        );
+        let (reference, wall, sim) =
+            run(amplitude, Integrator::Explicit, exact, Some(1e-4)).expect("explicit sweep");
+        let ref_wall = wall / sim;
+        println!(
+            "  explicit    -             1.0e-4      {:8.3} %            -         {wall:8.2}  {sim:10.1}  {:.4}",
+            100.0 * worst(&reference, &linear),
             wall / sim
         );
+        for dt in dts {
+            for (name, policy) in [("every step", exact), ("frozen    ", frozen)] {
+                let (tr, wall, sim) = match run(amplitude, Integrator::Implicit, policy, Some(*dt)) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        println!("  implicit    {name}    {dt:.2e}    {e}");
+                        continue;
+                    }
+                };
+                println!(
+                    "  implicit    {name}    {dt:.2e}    {:8.3} %       {:8.3} %   {wall:8.2}  {sim:10.1}  {:.4}  ({:.1}× fewer than explicit 1e-4)",
+                    100.0 * worst(&tr, &linear),
+                    100.0 * worst(&tr, &reference),
+                    wall / sim,
+                    ref_wall / (wall / sim)
+                );
+            }
+        }
     }
 }

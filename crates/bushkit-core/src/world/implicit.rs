@@ -45,8 +45,7 @@ use nalgebra::{DMatrix, DVector, Matrix6};
 use rapier3d_f64::dynamics::{LockedAxes, RigidBodyHandle};
 use rapier3d_f64::math::Vector;
 
-use super::{SetsKey, World, diverged, name_of};
-#[cfg(doc)]
+use super::{JacobianRefresh, SetsKey, World, diverged, name_of};
 use crate::element::ForceElement;
 use crate::element::{BodyState, DifferentiableElement, GenericState, Matrix12, PairJacobians};
 use crate::error::CoreError;
@@ -98,6 +97,21 @@ impl ImplicitAccuracy {
 }
 
 impl World {
+    /// Change when the implicit step refreshes its Jacobians ([`JacobianRefresh`]); the next
+    /// implicit step refreshes.
+    pub fn set_jacobian_refresh(&mut self, policy: JacobianRefresh) {
+        self.options.jacobian_refresh = policy;
+        self.refresh_implicit_jacobians();
+    }
+
+    /// Make the next implicit step re-evaluate the Jacobians and refactor, e.g. after changing an
+    /// element's parameters in place (the frozen policy does not notice that).
+    pub fn refresh_implicit_jacobians(&mut self) {
+        if let Some(imp) = self.implicit.as_mut() {
+            imp.refresh.valid = false;
+        }
+    }
+
     /// The estimated accuracy of the implicit step at the current `dt`: the relative period
     /// error `(ω_max·dt)²/12` of the stiffest element mode (ω_max from [`World::stability`], an
     /// upper bound) and the frequency up to which the period error stays below 1 %.
@@ -144,6 +158,8 @@ enum Solver {
         band: Band,
         /// Right-hand side and solution in band order.
         x: Vec<f64>,
+        /// The pivoted dense LU of the refresh step's matrix, when the band pivots failed.
+        dense: Option<nalgebra::linalg::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
     },
     /// Joints: the reduced system over the tree's coordinates.
     Reduced(Box<Reduced>),
@@ -194,11 +210,31 @@ pub(super) struct Implicit {
     rhs: Vec<f64>,
     /// The solution `Δv` over the body coordinates (6 per dynamic body).
     dv: Vec<f64>,
+    /// The state the factored matrix was built at ([`JacobianRefresh::Frozen`]).
+    refresh: RefreshState,
+}
+
+/// The state of the last refresh of the Jacobians and the factorization (band solver only).
+struct RefreshState {
+    /// Whether `jac`, `mass` and the band factors describe a refresh (false: refresh next step).
+    valid: bool,
+    /// Step length of the factored matrix \[s\].
+    h: f64,
+    /// World time after the last implicit step \[s\] (a different time at the next step means
+    /// the world was moved otherwise: refresh).
+    time: f64,
+    /// Steps taken with this factorization.
+    steps: usize,
+    /// Rotation of each dynamic body at the refresh.
+    rotation: Vec<rapier3d_f64::math::Rotation>,
+    /// Mass blocks `M̃` at the refresh.
+    mass: Vec<Matrix6<f64>>,
+    /// Element Jacobians `D̃`, `Ẽ` at the refresh, in `World::elements()` order.
+    jac: Vec<PairJacobians>,
 }
 
 /// The dense fallback: LU with partial pivoting (allocates; only when a band pivot failed).
-fn dense_solve(a: DMatrix<f64>, b: &[f64]) -> Option<Vec<f64>> {
-    let lu = a.lu();
+fn dense_solve(lu: &nalgebra::linalg::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, b: &[f64]) -> Option<Vec<f64>> {
     let x = lu.solve(&DVector::from_column_slice(b))?;
     x.iter().all(|v| v.is_finite()).then(|| x.as_slice().to_vec())
 }
@@ -278,6 +314,7 @@ impl Implicit {
                 coord,
                 band: Band::new(m, bw),
                 x: vec![0.0; m],
+                dense: None,
             }
         };
         Ok(Self {
@@ -289,6 +326,21 @@ impl Implicit {
             element_matrix: vec![Matrix12::zeros(); ends.len()],
             rhs: vec![0.0; 6 * n],
             dv: vec![0.0; 6 * n],
+            refresh: RefreshState {
+                valid: false,
+                h: 0.0,
+                time: 0.0,
+                steps: 0,
+                rotation: vec![rapier3d_f64::math::Rotation::IDENTITY; n],
+                mass: vec![Matrix6::zeros(); n],
+                jac: vec![
+                    PairJacobians {
+                        d_position: Matrix12::zeros(),
+                        d_velocity: Matrix12::zeros(),
+                    };
+                    ends.len()
+                ],
+            },
             dynamic,
             bases,
             ends,
@@ -304,6 +356,40 @@ impl Implicit {
                 .dynamic
                 .iter()
                 .all(|h| w.physics.bodies.get(*h).is_some_and(|rb| rb.is_dynamic()))
+    }
+
+    /// Whether this step must re-evaluate the Jacobians and refactor (`states` and `mass` hold
+    /// `t_n`): always with joints or [`JacobianRefresh::EveryStep`]; with
+    /// [`JacobianRefresh::Frozen`] when a limit is reached, `h` or a mass changed, or the world
+    /// was moved otherwise since the last implicit step.
+    fn refresh_due(&self, policy: JacobianRefresh, h: f64, t: f64) -> bool {
+        let Solver::Band { .. } = self.solver else {
+            return true;
+        };
+        let JacobianRefresh::Frozen {
+            max_rotation,
+            max_steps,
+        } = policy
+        else {
+            return true;
+        };
+        let r = &self.refresh;
+        !r.valid
+            || r.h != h
+            || r.time != t
+            || r.steps >= max_steps
+            || self.states.iter().zip(&r.rotation).any(|(s, q0)| {
+                (s.world_from_body.rotation * q0.inverse())
+                    .normalize()
+                    .to_scaled_axis()
+                    .length()
+                    > max_rotation
+            })
+            || self
+                .mass
+                .iter()
+                .zip(&r.mass)
+                .any(|(m, m0)| m[(0, 0)] != m0[(0, 0)])
     }
 }
 
@@ -562,7 +648,95 @@ fn add_element(
         imp.rhs[row] += s;
     }
     imp.element_matrix[ei] = -(jv * k.h2) - jq * k.h4;
+    imp.refresh.jac[ei] = *jac;
     Ok(())
+}
+
+/// Frozen step, first part: add `h·W` of element `ei` (the exact wrench at `t_n`) to the
+/// right-hand side.
+fn add_frozen_wrench(
+    imp: &mut Implicit,
+    ends: [End; 2],
+    w: &[f64; 12],
+    h: f64,
+    name: &str,
+    t: f64,
+) -> Result<(), CoreError> {
+    if !w.iter().sum::<f64>().is_finite() {
+        return Err(CoreError::NonFiniteForce {
+            element: name.to_string(),
+            time: t,
+        });
+    }
+    for (r, x) in w.iter().enumerate() {
+        if let Some(row) = dyn_row(ends[r / 6], r % 6) {
+            imp.rhs[row] += h * x;
+        }
+    }
+    Ok(())
+}
+
+/// Frozen step, second part: scale each body's `h·F_n` by `M̃·M⁻¹` (so that the step applies the
+/// exact acceleration `M⁻¹F_n` with the frozen matrix; only the rotational block changes, on the
+/// body's unlocked axes), then add the frozen Jacobians' terms
+/// `(h²/2)·D̃·v_n + (h/2)·(D̃_b·Δx_b + Ẽ_b·Δv_b)`.
+fn add_frozen_jacobian_terms(imp: &mut Implicit, coord: &[[Option<usize>; 6]], k: &Coefficients) {
+    for (i, cs) in coord.iter().enumerate() {
+        let (m, m0) = (&imp.mass[i], &imp.refresh.mass[i]);
+        let mut a = nalgebra::Matrix3::<f64>::identity();
+        let mut a0 = nalgebra::Matrix3::<f64>::identity();
+        for p in 0..3 {
+            for q in 0..3 {
+                if cs[3 + p].is_some() && cs[3 + q].is_some() {
+                    a[(p, q)] = m[(3 + p, 3 + q)];
+                    a0[(p, q)] = m0[(3 + p, 3 + q)];
+                }
+            }
+        }
+        let r = nalgebra::Vector3::new(imp.rhs[6 * i + 3], imp.rhs[6 * i + 4], imp.rhs[6 * i + 5]);
+        if let Some(y) = a.lu().solve(&r) {
+            let z = a0 * y;
+            imp.rhs[6 * i + 3..6 * i + 6].copy_from_slice(z.as_slice());
+        }
+    }
+    for ei in 0..imp.ends.len() {
+        let ends = imp.ends[ei];
+        if !ends.iter().any(|x| matches!(x, End::Dynamic(_))) {
+            continue;
+        }
+        let jac = &imp.refresh.jac[ei];
+        let (jq, jv) = (&jac.d_position, &jac.d_velocity);
+        let mut vel = [0.0; 12];
+        let mut base = [0.0; 24];
+        let mut has_base = false;
+        for (q, end) in ends.iter().enumerate() {
+            match *end {
+                End::Dynamic(i) => vel[6 * q..6 * q + 6].copy_from_slice(&twist(&imp.states[i])),
+                End::Base(b) => {
+                    let m = &imp.base_motion[b];
+                    base[6 * q..6 * q + 6].copy_from_slice(&m[0..6]);
+                    base[12 + 6 * q..12 + 6 * q + 6].copy_from_slice(&m[6..12]);
+                    has_base = true;
+                }
+                End::World => {}
+            }
+        }
+        for r in 0..12 {
+            let Some(row) = dyn_row(ends[r / 6], r % 6) else {
+                continue;
+            };
+            let mut s = 0.0;
+            for c in 0..12 {
+                s += k.hh2 * jq[(r, c)] * vel[c];
+            }
+            if has_base {
+                for c in 0..12 {
+                    s += k.h2 * (jq[(r, c)] * base[c] + jv[(r, c)] * base[12 + c]);
+                }
+            }
+            imp.rhs[row] += s;
+        }
+    }
 }
 
 /// A state whose tangent coordinates are seeded as dual directions 0..6 (position, rotation)
@@ -782,6 +956,13 @@ impl World {
             h4: 0.25 * h * h,
             hh2: 0.5 * h * h,
         };
+        if !imp.refresh_due(self.options.jacobian_refresh, h, t) {
+            self.frozen_step(imp, &coefficients)?;
+            imp.refresh.steps += 1;
+            let result = self.finish_implicit(imp, h);
+            imp.refresh.time = self.time;
+            return result;
+        }
         // Bushings and springs depend only on the relative pose and velocity of their bodies:
         // 12 dual directions and the rigid-motion identities give their exact Jacobians.
         // Custom elements give theirs.
@@ -811,8 +992,106 @@ impl World {
             }
             ei += 1;
         }
+        imp.refresh.valid = false;
         self.solve_implicit(imp, h)?;
-        self.finish_implicit(imp, h)
+        if let Solver::Band { .. } = imp.solver {
+            let r = &mut imp.refresh;
+            r.valid = true;
+            r.h = h;
+            r.steps = 1;
+            for (q, s) in r.rotation.iter_mut().zip(&imp.states) {
+                *q = s.world_from_body.rotation;
+            }
+            r.mass.copy_from_slice(&imp.mass);
+        }
+        let result = self.finish_implicit(imp, h);
+        imp.refresh.time = self.time;
+        result
+    }
+
+    /// A step with the frozen Jacobians and factorization (band solver): the exact wrenches at
+    /// `t_n`, the right-hand side of the frozen matrix, and a solve with the stored factors.
+    fn frozen_step(&self, imp: &mut Implicit, k: &Coefficients) -> Result<(), CoreError> {
+        let t = self.time;
+        let mut ei = 0;
+        for (_, e) in self.bushings.iter() {
+            let (ends, sa, sb) = element_states(imp, ei);
+            if let Some(ends) = ends {
+                add_frozen_wrench(imp, ends, &e.wrench(&sa, &sb).to_array(), k.h, e.name(), t)?;
+            }
+            ei += 1;
+        }
+        for (_, e) in self.springs.iter() {
+            let (ends, sa, sb) = element_states(imp, ei);
+            if let Some(ends) = ends {
+                add_frozen_wrench(imp, ends, &e.wrench(&sa, &sb).to_array(), k.h, e.name(), t)?;
+            }
+            ei += 1;
+        }
+        for (_, e) in self.custom.iter() {
+            let (ends, sa, sb) = element_states(imp, ei);
+            if let Some(ends) = ends {
+                add_frozen_wrench(imp, ends, &e.wrench(&sa, &sb).to_array(), k.h, e.name(), t)?;
+            }
+            ei += 1;
+        }
+        let not_band = || {
+            CoreError::InvalidOption(
+                "implicit step: frozen Jacobians need the band solver (no joints)".into(),
+            )
+        };
+        // The coordinates are moved out and back (no allocation) while the right-hand side is
+        // completed.
+        let taken = match &mut imp.solver {
+            Solver::Band { coord, .. } => std::mem::take(coord),
+            Solver::Reduced(_) => return Err(not_band()),
+        };
+        add_frozen_jacobian_terms(imp, &taken, k);
+        let Solver::Band {
+            coord,
+            band,
+            x,
+            dense,
+        } = &mut imp.solver
+        else {
+            return Err(not_band());
+        };
+        *coord = taken;
+        for (i, cs) in coord.iter().enumerate() {
+            for (a, c) in cs.iter().enumerate() {
+                if let Some(c) = c {
+                    x[*c] = imp.rhs[6 * i + a];
+                }
+            }
+        }
+        match dense {
+            None => band.solve(x),
+            Some(lu) => {
+                let mut b = DVector::from_column_slice(x);
+                if !lu.solve_mut(&mut b) {
+                    return Err(CoreError::SingularImplicitStep {
+                        time: t,
+                        bodies: imp.dynamic.len(),
+                    });
+                }
+                x.copy_from_slice(b.as_slice());
+            }
+        }
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(CoreError::SingularImplicitStep {
+                time: t,
+                bodies: imp.dynamic.len(),
+            });
+        }
+        imp.dv.iter_mut().for_each(|v| *v = 0.0);
+        for (i, cs) in coord.iter().enumerate() {
+            for (a, c) in cs.iter().enumerate() {
+                if let Some(c) = c {
+                    imp.dv[6 * i + a] = x[*c];
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Assemble and solve the step's linear system into `imp.dv`.
@@ -822,7 +1101,12 @@ impl World {
             bodies: imp.dynamic.len(),
         };
         match &mut imp.solver {
-            Solver::Band { coord, band, x } => {
+            Solver::Band {
+                coord,
+                band,
+                x,
+                dense,
+            } => {
                 band.clear();
                 for (i, m) in imp.mass.iter().enumerate() {
                     for a in 0..6 {
@@ -854,11 +1138,14 @@ impl World {
                         }
                     }
                 }
+                *dense = None;
                 if band.factor() {
                     band.solve(x);
                 } else {
-                    let y = dense_solve(band.backup_dense(), x).ok_or(singular)?;
+                    let lu = band.backup_dense().lu();
+                    let y = dense_solve(&lu, x).ok_or(singular)?;
                     x.copy_from_slice(&y);
+                    *dense = Some(lu);
                 }
                 imp.dv.iter_mut().for_each(|v| *v = 0.0);
                 for (i, cs) in coord.iter().enumerate() {

@@ -86,7 +86,7 @@ use rapier3d_f64::pipeline::PhysicsWorld;
 
 pub use energy::Energy;
 pub use implicit::ImplicitAccuracy;
-pub use options::{DampingVelocity, Integrator, TimeStepPolicy, WorldOptions};
+pub use options::{DampingVelocity, Integrator, JacobianRefresh, TimeStepPolicy, WorldOptions};
 pub use stability::StabilityEstimate;
 
 use crate::bushing::Bushing;

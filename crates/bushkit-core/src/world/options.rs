@@ -35,6 +35,46 @@ pub struct WorldOptions {
     pub damping_velocity: DampingVelocity,
     /// How the element forces are integrated.
     pub integrator: Integrator,
+    /// When the implicit step re-evaluates the element Jacobians and refactors its matrix
+    /// (implicit integrator, worlds without joints; ignored otherwise).
+    pub jacobian_refresh: JacobianRefresh,
+}
+
+/// When the implicit step ([`Integrator::Implicit`]) re-evaluates the element Jacobians and
+/// refactors its matrix.
+///
+/// Between refreshes the step keeps the factored matrix `M̃ − (h/2)·Ẽ − (h²/4)·D̃` of the refresh
+/// state (a Rosenbrock-W, or frozen-Jacobian, trapezoid) and evaluates only the element wrenches
+/// `F(x_n, v_n)` exactly in `f64`, scaled per body by `M̃·M⁻¹` so that the step stays consistent
+/// when the world inertia has rotated. The stale Jacobian adds a local velocity error of about
+/// `(h²/2)·M⁻¹(δD·v̄ + δE·ā)` per step (ADR 0006), where `δD`, `δE` are the changes of the
+/// Jacobians since the refresh; the trapezoid's own local error is `O(h³)`.
+///
+/// Worlds with joints always refresh every step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JacobianRefresh {
+    /// Evaluate the exact Jacobians and factor every step (the plain linearly implicit
+    /// trapezoid).
+    EveryStep,
+    /// Keep the Jacobians and the factorization until a refresh is due: a body has rotated by
+    /// more than `max_rotation` \[rad\] since the refresh, `max_steps` steps have passed, the step
+    /// length changed, or the model changed.
+    Frozen {
+        /// Largest rotation of any dynamic body since the refresh \[rad\].
+        max_rotation: f64,
+        /// Largest number of steps between refreshes (≥ 1; 1 is [`JacobianRefresh::EveryStep`]).
+        max_steps: usize,
+    },
+}
+
+impl Default for JacobianRefresh {
+    /// `Frozen { max_rotation: 0.01, max_steps: 100 }`.
+    fn default() -> Self {
+        JacobianRefresh::Frozen {
+            max_rotation: 0.01,
+            max_steps: 100,
+        }
+    }
 }
 
 /// How [`World::step`] integrates the element forces.
@@ -77,6 +117,7 @@ impl Default for WorldOptions {
             stability_safety: 1.0,
             damping_velocity: DampingVelocity::HalfStep,
             integrator: Integrator::Explicit,
+            jacobian_refresh: JacobianRefresh::default(),
         }
     }
 }
