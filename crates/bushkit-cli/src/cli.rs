@@ -230,7 +230,8 @@ the run with the body and the time.
 elements' elastic energy over the joint coordinates, gravity off (bushkit_modal::assemble, a \
 Levenberg-Marquardt descent on the energy), then starts there at rest. It prints the elastic \
 energy before and after [J], the largest remaining bushing deflection [m] and the joints left \
-outside their limits (limits are not enforced by the assembly). Without --assemble, a model \
+outside their limits (limits are not enforced by the assembly unless --within-limits: then a \
+joint stays within its limits, or moves towards them if it starts outside). Without --assemble, a model \
 whose elastic energy at the file's pose exceeds its weight times its size (total weight × the \
 extent of the bodies' centres of mass, or 1 J) gets a warning suggesting it; the run still \
 starts from the file's pose.",
@@ -335,6 +336,10 @@ pub struct SimulateArgs {
     /// (gravity off), at rest.
     #[arg(long)]
     pub assemble: bool,
+
+    /// With --assemble: keep the joints within their limits while closing the loops.
+    #[arg(long, requires = "assemble")]
+    pub within_limits: bool,
 }
 
 /// The assembly file and parameter changes every command takes.

@@ -132,7 +132,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let built = loaded.build_with(options)?;
     let mut world = built.world;
     let assembly = if args.assemble {
-        Some(assemble_world(&mut world)?)
+        Some(assemble_world(&mut world, args.within_limits)?)
     } else {
         warn_open_loops(&world);
         None
@@ -255,10 +255,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
 
 /// `--assemble`: move the world to its pose of least elastic energy (loops closed, gravity off,
 /// at rest) and say what changed on stderr.
-fn assemble_world(world: &mut World) -> Result<AssemblyJson> {
+fn assemble_world(world: &mut World, within_limits: bool) -> Result<AssemblyJson> {
     let t0 = Instant::now();
-    let a = bushkit_modal::assemble(world, &bushkit_modal::AssembleOptions::default())
-        .context("--assemble: cannot close the loops")?;
+    let opts = bushkit_modal::AssembleOptions {
+        respect_limits: within_limits,
+        ..bushkit_modal::AssembleOptions::default()
+    };
+    let a = bushkit_modal::assemble(world, &opts).context("--assemble: cannot close the loops")?;
     a.equilibrium.apply_to(world);
     let (name, dx) = a
         .largest_deflection

@@ -38,6 +38,9 @@ pub struct AssembleOptions {
     pub tolerance: f64,
     /// Iteration limit (accepted and rejected steps together).
     pub max_iterations: usize,
+    /// Keep revolute and prismatic joints within their limits (a joint outside them at the start
+    /// may move towards them, not further away). `false`: limits are only reported.
+    pub respect_limits: bool,
 }
 
 impl Default for AssembleOptions {
@@ -45,6 +48,7 @@ impl Default for AssembleOptions {
         Self {
             tolerance: 1e-9,
             max_iterations: 500,
+            respect_limits: false,
         }
     }
 }
@@ -114,11 +118,34 @@ pub fn assemble(world: &World, opts: &AssembleOptions) -> Result<Assembly, Modal
     let energy_before = elastic_energy(world, &eq.states);
     let mut energy = energy_before;
     let mut point = tangent(world, &eq)?;
+    let mut bounds = Bounds::default();
+    if opts.respect_limits {
+        // Joints outside their limits start at the middle of their range; from there the
+        // descent keeps every joint within its limits.
+        let b = Bounds::new(world, &point, &eq);
+        let mut dq = DVector::zeros(point.q.len());
+        for (&(i, s, x, _, _), &[lo, hi]) in b.limited.iter().zip(&b.raw) {
+            if x < lo || x > hi {
+                dq[i] = s * (0.5 * (lo + hi) - x);
+            }
+        }
+        if dq.amax() > 0.0 {
+            eq = point.moved(&eq, &dq);
+            point = tangent(world, &eq)?;
+        }
+        energy = elastic_energy(world, &eq.states);
+        bounds = Bounds::new(world, &point, &eq);
+    }
     let mut lambda = 1e-3;
     let mut iterations = 0;
     let mut converged = false;
     loop {
-        let norm = point.q.amax();
+        let active = bounds.active(&point.q);
+        let mut q = point.q.clone();
+        for &i in &active {
+            q[i] = 0.0;
+        }
+        let norm = q.amax();
         if norm <= tol {
             converged = true;
             break;
@@ -132,17 +159,24 @@ pub fn assemble(world: &World, opts: &AssembleOptions) -> Result<Assembly, Modal
             });
         }
         iterations += 1;
-        let Some(dq) = damped_step(&point.k, &point.q, &mut lambda) else {
+        let mut k = point.k.clone();
+        for &i in &active {
+            k.row_mut(i).fill(0.0);
+            k.column_mut(i).fill(0.0);
+            k[(i, i)] = 1.0;
+        }
+        let Some(dq) = damped_step(&k, &q, &mut lambda) else {
             return Err(ModalError::Eigen(
                 "assembly: the damped stiffness stays indefinite for every damping factor".into(),
             ));
         };
-        let dq = limit_turn(&point, dq);
+        let dq = bounds.clamp(limit_turn(&point, dq));
         let predicted = point.q.dot(&dq) - 0.5 * dq.dot(&(&point.k * &dq));
         let trial = point.moved(&eq, &dq);
         let e_trial = elastic_energy(world, &trial.states);
         let ratio = (energy - e_trial) / predicted.max(f64::MIN_POSITIVE);
         if e_trial.is_finite() && e_trial <= energy && ratio > 1e-4 {
+            bounds.advance(&dq);
             eq = trial;
             energy = e_trial;
             point = tangent(world, &eq)?;
@@ -158,7 +192,10 @@ pub fn assemble(world: &World, opts: &AssembleOptions) -> Result<Assembly, Modal
         }
     }
     eq.iterations = iterations;
-    eq.residual = point.q.amax();
+    let active = bounds.active(&point.q);
+    eq.residual = (0..point.q.len())
+        .filter(|i| !active.contains(i))
+        .fold(0.0f64, |m, i| m.max(point.q[i].abs()));
     let sym = (&point.k + point.k.transpose()) * 0.5;
     let eig = sym.symmetric_eigenvalues();
     let (largest_deflection, largest_rotation) = deflections(world, &eq.states);
@@ -319,6 +356,106 @@ fn deflections(world: &World, states: &HashMap<RigidBodyHandle, BodyState>) -> (
     (largest, rot)
 }
 
+/// Joint limits as bounds on the coordinates (see [`AssembleOptions::respect_limits`]).
+#[derive(Default)]
+struct Bounds {
+    /// Per limited coordinate: index, sign of the joint position per unit coordinate, position,
+    /// lower and upper bound (the start position widens a bound it violates).
+    limited: Vec<(usize, f64, f64, f64, f64)>,
+    /// The joints' own limits, per entry of `limited`.
+    raw: Vec<[f64; 2]>,
+}
+
+impl Bounds {
+    fn new(world: &World, p: &Tangent, eq: &Equilibrium) -> Self {
+        let Some(red) = &p.model.reduction else {
+            return Self::default();
+        };
+        let mut limited = Vec::new();
+        let mut raw = Vec::new();
+        for (i, c) in red.coordinates.iter().enumerate() {
+            let Some(joint) = c.joint else { continue };
+            if !matches!(c.kind, CoordinateKind::Revolute | CoordinateKind::Prismatic) {
+                continue;
+            }
+            let Some((x0, [lo, hi])) = joint_position(world, &eq.states, joint, c.kind) else {
+                continue;
+            };
+            // The sign of the joint position per unit coordinate (the tree's parent may be the
+            // joint's second body).
+            let mut dq = DVector::zeros(red.coordinates.len());
+            dq[i] = 1e-6;
+            let moved = p.model.perturbed_coordinates(eq, &dq);
+            let Some((x1, _)) = joint_position(world, &moved.states, joint, c.kind) else {
+                continue;
+            };
+            let sign = if x1 >= x0 { 1.0 } else { -1.0 };
+            if lo <= hi {
+                limited.push((i, sign, x0, lo.min(x0), hi.max(x0)));
+                raw.push([lo, hi]);
+            }
+        }
+        Self { limited, raw }
+    }
+
+    /// Coordinates at a bound whose force pushes outwards.
+    fn active(&self, q: &DVector<f64>) -> Vec<usize> {
+        let eps = 1e-12;
+        self.limited
+            .iter()
+            .filter(|(i, s, x, lo, hi)| {
+                let push = s * q[*i];
+                (*x <= lo + eps && push < 0.0) || (*x >= hi - eps && push > 0.0)
+            })
+            .map(|l| l.0)
+            .collect()
+    }
+
+    /// A step cut back so that no limited coordinate leaves its bounds.
+    fn clamp(&self, mut dq: DVector<f64>) -> DVector<f64> {
+        for &(i, s, x, lo, hi) in &self.limited {
+            let target = (x + s * dq[i]).clamp(lo, hi);
+            dq[i] = s * (target - x);
+        }
+        dq
+    }
+
+    /// Record an accepted step; a bound violated at the start tightens as the joint moves in.
+    fn advance(&mut self, dq: &DVector<f64>) {
+        for l in self.limited.iter_mut() {
+            l.2 = (l.2 + l.1 * dq[l.0]).clamp(l.3, l.4);
+        }
+    }
+}
+
+/// A revolute joint's angle \[rad\] (wrapped to (−π, π]) or a prismatic joint's slide \[m\] at
+/// `states`, with its limits (`None` without limits).
+fn joint_position(
+    world: &World,
+    states: &HashMap<RigidBodyHandle, BodyState>,
+    handle: bushkit_core::rapier::dynamics::ImpulseJointHandle,
+    kind: CoordinateKind,
+) -> Option<(f64, [f64; 2])> {
+    let j = world.physics.impulse_joints.get(handle)?;
+    let axis = match kind {
+        CoordinateKind::Revolute => JointAxis::AngX,
+        CoordinateKind::Prismatic => JointAxis::LinX,
+        _ => return None,
+    };
+    let lim = j.data.limits(axis)?;
+    let s1 = state_in(world, states, Some(j.body1()))?;
+    let s2 = state_in(world, states, Some(j.body2()))?;
+    let rel =
+        (s1.world_from_body * j.data.local_frame1).inverse() * (s2.world_from_body * j.data.local_frame2);
+    let value = if axis == JointAxis::AngX {
+        let a = 2.0 * rel.rotation.x.atan2(rel.rotation.w);
+        (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+    } else {
+        rel.translation.x
+    };
+    Some((value, [lim.min, lim.max]))
+}
+
 fn limit_violations(world: &World, states: &HashMap<RigidBodyHandle, BodyState>) -> Vec<LimitViolation> {
     let Ok(Some(tree)) = reduction::joint_tree(world) else {
         return Vec::new();
@@ -330,40 +467,23 @@ fn limit_violations(world: &World, states: &HashMap<RigidBodyHandle, BodyState>)
     };
     let mut out = Vec::new();
     for (handle, kind) in tree.joints() {
-        let Some(j) = world.physics.impulse_joints.get(handle) else {
-            continue;
-        };
-        let (axis, angular) = match kind {
-            JointKind::Revolute => (JointAxis::AngX, true),
-            JointKind::Prismatic => (JointAxis::LinX, false),
+        let kind = match kind {
+            JointKind::Revolute => CoordinateKind::Revolute,
+            JointKind::Prismatic => CoordinateKind::Prismatic,
             _ => continue,
         };
-        let Some(lim) = j.data.limits(axis) else {
-            continue;
-        };
-        let (Some(s1), Some(s2)) = (
-            state_in(world, states, Some(j.body1())),
-            state_in(world, states, Some(j.body2())),
+        let (Some(j), Some((value, [lo, hi]))) = (
+            world.physics.impulse_joints.get(handle),
+            joint_position(world, states, handle, kind),
         ) else {
             continue;
         };
-        let f1 = s1.world_from_body * j.data.local_frame1;
-        let f2 = s2.world_from_body * j.data.local_frame2;
-        let rel = f1.inverse() * f2;
-        let value = if angular {
-            let r = rel.rotation;
-            let a = 2.0 * r.x.atan2(r.w);
-            // Wrap to (−π, π].
-            (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
-        } else {
-            rel.translation.x
-        };
-        let tol = 1e-9 * (1.0 + lim.min.abs().max(lim.max.abs()));
-        if value < lim.min - tol || value > lim.max + tol {
+        let tol = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+        if value < lo - tol || value > hi + tol {
             out.push(LimitViolation {
                 joint: format!("{}->{}", name(j.body1()), name(j.body2())),
                 value,
-                limits: [lim.min, lim.max],
+                limits: [lo, hi],
             });
         }
     }
