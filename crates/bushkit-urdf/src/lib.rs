@@ -9,7 +9,7 @@
 //! for w in &imported.warnings {
 //!     eprintln!("{w}");
 //! }
-//! let (mut world, handles) = imported.build()?; // bodies, bushings, springs, rapier joints
+//! let (mut world, handles) = imported.build()?; // bodies, bushings, springs, joints and their springs
 //! let sdf = bushkit_urdf::export_sdf(&imported.model)?; // for Drake, with the poses kept
 //! let again = bushkit_urdf::import_sdf_str(&sdf, "arm.sdf")?;
 //! # let _ = (&mut world, handles, again);
@@ -33,17 +33,26 @@
 //!   it: one `<model>` with posed links (`relative_to` through links, joints and frames),
 //!   joints with their frames, axes (`expressed_in`), limits, damping and springs
 //!   (`<spring_stiffness>`, `<spring_reference>`), `<frame>`s, `<static>`, collision shapes, and
-//!   Drake's bushings.
+//!   Drake's bushings. A link without `<inertial>` has SDFormat's default (1 kg, unit inertia, a
+//!   warning, as in Drake); a link with mass 0 and zero inertia is massless and follows the URDF
+//!   rules; `<world>`, nested `<model>`s, `<include>` and joint types other than fixed, revolute,
+//!   continuous, prismatic and ball are errors naming the element.
 //! * Both importers check the joints with [`bushkit_model::Model::validate_joints`] (loops,
 //!   zero axes, lower > upper, springs on fixed or ball joints, a joint between a body and
-//!   itself, …): errors name the joint and its `file:line:col`.
-//! * **Export** ([`export_urdf`], [`export_sdf`]): a [`bushkit_model::Model`] as links on
-//!   its joints (free bodies on floating joints) (URDF) or posed links (SDFormat 1.9, which Drake loads with the poses;
-//!   Drake's URDF parser drops floating-joint origins). Joint damping is written to both, ball
-//!   joints to URDF as `<drake:joint type="ball">` (with `<dynamics damping>`, which Drake
-//!   reads), a ball joint's damping to SDFormat in its first `<axis>` (where Drake reads it;
-//!   the damper is isotropic, `τ = −c·ω`, see [`bushkit_model::JointSpringElement`]); joint springs and joint frames away from
-//!   the child link only to SDFormat (URDF export refuses them, naming the joint).
+//!   itself, …): errors name the joint and its `file:line:col`. [`Imported::build`] makes the
+//!   joints rapier impulse joints and each joint's damping and spring a
+//!   [`bushkit_model::JointSpringElement`] (`τ = −k·(q − reference) − c·q̇` on the coordinate).
+//! * **Export** ([`export_urdf`], [`export_sdf`]): a [`bushkit_model::Model`] as URDF (links on
+//!   their joints, free bodies on `floating` joints, whose origins Drake's URDF parser drops) or
+//!   as SDFormat 1.9 (posed links, which Drake loads with their poses). Joint damping is written
+//!   to both; ball joints go to URDF as `<drake:joint type="ball">` (with `<dynamics damping>`,
+//!   which Drake reads), a ball joint's damping to SDFormat in its first `<axis>` (where Drake
+//!   reads it; the damper is isotropic, `τ = −c·ω`, see [`bushkit_model::JointSpringElement`]).
+//!   Joint springs and joint frames away from the child link go to SDFormat only (URDF export
+//!   refuses them, naming the joint).
+//!
+//! The import and export mappings, the massless-link rules, joint damping and springs format by
+//! format, every warning, and Drake's example files the tests read: `docs/urdf.md`.
 //!
 //! ## Drake's bushing and bushkit's
 //!
