@@ -86,8 +86,8 @@ pub enum Integrator {
     /// conditionally stable, checked by the [`TimeStepPolicy`].
     #[default]
     Explicit,
-    /// Linearly implicit trapezoidal rule on the element forces, with the elements' exact
-    /// Jacobians: A-stable, no numerical damping, relative period error ≈ (ω·dt)²/12 (see
+    /// Linearly implicit trapezoidal rule on the element forces, with the elements' Jacobians
+    /// (exact at each refresh, see [`JacobianRefresh`]): A-stable, no numerical damping, relative period error ≈ (ω·dt)²/12 (see
     /// [`World::implicit_accuracy`]). The explicit stability check is skipped and the dampers
     /// see the state's own velocity ([`WorldOptions::damping_velocity`] is ignored).
     Implicit,
