@@ -1,0 +1,105 @@
+//! Calibration of a jointed RON model: the joint-spring stiffness of a compound pendulum (a
+//! revolute joint with a spring, hung from the ground under gravity) fitted to a target
+//! frequency from the hand formula f = √((k + m g l_c)/I_o)/(2π), I_o = I_c + m l_c², recovers
+//! the stiffness the target was computed with.
+
+use std::f64::consts::PI;
+
+use bushkit_assembly::Assembly;
+use bushkit_calibrate::*;
+
+const G: f64 = 9.81;
+/// Bob mass [kg], pivot-to-COM distance [m], inertia about the COM about the axis [kg·m²].
+const M: f64 = 1.2;
+const LC: f64 = 0.35;
+const IC: f64 = 0.018;
+
+fn model() -> String {
+    format!(
+        r#"
+#![enable(implicit_some)]
+Assembly(
+    name: "sprung pendulum",
+    gravity: (0.0, -{G}, 0.0),
+    parameters: {{ "k_joint": 1.0 }},
+    bodies: [
+        Body(name: "bob", mass: {M}, inertia: Principal(moments: (0.012, 0.008, {IC}), rpy: (0, 0, 0)),
+             pose: (xyz: (0.1, {y}, 0), rpy: (0, 0, 0))),
+    ],
+    joints: [
+        Joint(name: "pivot", kind: Revolute(axis: (0, 0, 1)), parent: "ground", child: "bob",
+              at: (xyz: (0.1, 1.0, 0)), damping: 0.02,
+              spring: (stiffness: "2.5 * k_joint", reference: 0)),
+    ],
+)
+"#,
+        y = 1.0 - LC
+    )
+}
+
+/// The hand frequency [Hz] for a joint stiffness k [N·m/rad].
+fn hand_hz(k: f64) -> f64 {
+    let io = IC + M * LC * LC;
+    ((k + M * G * LC) / io).sqrt() / (2.0 * PI)
+}
+
+#[test]
+fn a_joint_spring_stiffness_is_recovered_from_a_hand_frequency() {
+    let truth = 3.7; // k_joint: stiffness 2.5·3.7 = 9.25 N·m/rad
+    let target = hand_hz(2.5 * truth);
+    let mut asm = Assembly::from_str(&model(), "pendulum.assembly.ron").unwrap_or_else(|e| panic!("{e}"));
+    let spec = CalibrationSpec {
+        parameters: vec![ParameterSpec {
+            name: "k_joint".into(),
+            lower: 0.1,
+            upper: 100.0,
+            prior_sigma_ln: None,
+            prior_center: None,
+        }],
+        targets: vec![Target {
+            name: "swing".into(),
+            kind: TargetKind::ModeFrequency(ModeSelector {
+                near_hz: hand_hz(2.5),
+                kind: None,
+                relevant_in: None,
+                min_eff_mass: None,
+                window_hz: None,
+                most_relevant_in: None,
+            }),
+            value: target,
+            sigma: 0.001,
+        }],
+        gravity: true,
+        max_iterations: 50,
+        freq_grid_hz: Vec::new(),
+    };
+    // The model's own frequency at the start is the hand value at k_joint = 1 (the selector's
+    // guess), so the fit starts off target.
+    let start = evaluate_targets(&asm, &spec).expect("targets");
+    assert!(
+        (start[0].achieved / hand_hz(2.5) - 1.0).abs() < 1e-9,
+        "start {} Hz vs hand {} Hz",
+        start[0].achieved,
+        hand_hz(2.5)
+    );
+    let report = calibrate(&mut asm, &spec).expect("calibrate");
+    assert!(report.converged, "{report:?}");
+    let p = &report.parameters[0];
+    println!("k_joint fitted {} (truth {truth}), target {target} Hz", p.fitted);
+    assert!((p.fitted / truth - 1.0).abs() < 1e-6, "{} vs {truth}", p.fitted);
+    assert!(p.constrained);
+    assert!(
+        report.targets[0].rel_error.abs() < 1e-9,
+        "{:?}",
+        report.targets[0]
+    );
+    assert!((asm.parameter("k_joint").expect("k_joint") / truth - 1.0).abs() < 1e-6);
+    assert_eq!(
+        asm.model()
+            .joint("pivot")
+            .and_then(|j| j.spring)
+            .map(|s| s.stiffness)
+            .map(|k| (k / (2.5 * truth) - 1.0).abs() < 1e-6),
+        Some(true)
+    );
+}
