@@ -253,7 +253,8 @@ impl Model {
     /// Total mass of the non-fixed bodies, kg.
     #[must_use]
     pub fn total_mass(&self) -> f64 {
-        self.bodies.iter().filter(|b| !b.fixed).map(|b| b.mass).sum()
+        // `Sum` of no floats is −0.0; a model with only fixed bodies carries 0 kg.
+        self.bodies.iter().filter(|b| !b.fixed).map(|b| b.mass).sum::<f64>() + 0.0
     }
 
     /// The model as pretty JSON.

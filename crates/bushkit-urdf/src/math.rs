@@ -13,8 +13,10 @@ pub(crate) fn xyz_rpy(p: &ModelPose) -> ([f64; 3], [f64; 3]) {
 
 /// The shortest text that parses back to exactly `x`: plain decimal for ordinary magnitudes,
 /// exponent notation for very small or very large ones (Rust's `{}` never uses an exponent and
-/// would write `1e300` with 301 digits).
+/// would write `1e300` with 301 digits). A negative zero is written `0` (rotations such as
+/// `rpy="0 -0 0"` only confuse readers; the value is the same).
 pub(crate) fn num(x: f64) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
     let a = x.abs();
     if a == 0.0 || (1e-5..1e16).contains(&a) {
         format!("{x}")
@@ -65,6 +67,7 @@ mod tests {
             let s = num(x);
             assert_eq!(s.parse::<f64>().ok(), Some(x), "{s}");
         }
+        assert_eq!(num(-0.0), "0");
         assert_eq!(num(1e5), "100000");
         assert_eq!(num(1e-20), "1e-20");
     }
