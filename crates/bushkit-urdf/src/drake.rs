@@ -278,22 +278,13 @@ pub(crate) fn bushings(
             ));
         }
         warn_unknown_children(cx, node, &KNOWN, EL);
-        let diag = |f: [f64; 3], t: [f64; 3]| {
-            let d = [f[0], f[1], f[2], t[0], t[1], t[2]];
-            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d[i] } else { 0.0 }))
-        };
-        out.push(ModelBushing {
-            name: unique(names, label),
-            body_a,
-            body_c,
-            body_a_from_frame_a: ModelPose::from_pose(&a_from_frame),
-            body_c_from_frame_c: ModelPose::from_pose(&c_from_frame),
-            stiffness: diag(kf, kt),
-            damping: diag(cf, ct),
-            preload: [0.0; 6],
-            rest: [0.0; 6],
-            source: cx.source(node),
-        });
+        out.push(drake_bushing(
+            unique(names, label),
+            (body_a, &a_from_frame),
+            (body_c, &c_from_frame),
+            [kf, kt, cf, ct],
+            cx.source(node),
+        ));
     }
     Ok(out)
 }
@@ -375,4 +366,23 @@ pub(crate) fn springs(
         });
     }
     Ok(out)
+}
+
+/// A Drake `linear_bushing_rpy` as bushkit's bushing: frames A and C on their bodies, diagonal
+/// K and C from `[force stiffness, torque stiffness, force damping, torque damping]` in the
+/// order (x, y, z, rx, ry, rz), no preload or rest offset.
+pub(crate) fn drake_bushing(
+    name: String,
+    (body_a, a_from_frame): (String, &DPose3),
+    (body_c, c_from_frame): (String, &DPose3),
+    [kf, kt, cf, ct]: [[f64; 3]; 4],
+    source: String,
+) -> ModelBushing {
+    let six = |f: [f64; 3], t: [f64; 3]| [f[0], f[1], f[2], t[0], t[1], t[2]];
+    ModelBushing {
+        body_a_from_frame_a: ModelPose::from_pose(a_from_frame),
+        body_c_from_frame_c: ModelPose::from_pose(c_from_frame),
+        source,
+        ..ModelBushing::diagonal(name, body_a, body_c, six(kf, kt), six(cf, ct))
+    }
 }

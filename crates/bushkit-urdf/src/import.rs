@@ -41,12 +41,7 @@ pub struct Imported {
 /// # Errors
 /// The file cannot be read, or as [`import_urdf_str`].
 pub fn import_urdf_file(path: impl AsRef<Path>) -> Result<Imported, UrdfError> {
-    let path = path.as_ref();
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
-        origin: origin.clone(),
-        message: e.to_string(),
-    })?;
+    let (text, origin) = xml::read_file(path.as_ref())?;
     import_urdf_str(&text, &origin)
 }
 

@@ -21,6 +21,7 @@ use rapier3d_f64::glamx::DPose3;
 use rapier3d_f64::glamx::glam::{DQuat, DVec3};
 use roxmltree::Node;
 
+use crate::drake;
 use crate::error::UrdfError;
 use crate::import::{GRAVITY, Imported, model_shape};
 use crate::joint::{ColliderSpec, Geometry};
@@ -35,12 +36,7 @@ const SDF_NO_LIMIT: f64 = 1e16;
 /// # Errors
 /// The file cannot be read, or as [`import_sdf_str`].
 pub fn import_sdf_file(path: impl AsRef<Path>) -> Result<Imported, UrdfError> {
-    let path = path.as_ref();
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
-        origin: origin.clone(),
-        message: e.to_string(),
-    })?;
+    let (text, origin) = xml::read_file(path.as_ref())?;
     import_sdf_str(&text, &origin)
 }
 
@@ -1348,22 +1344,13 @@ impl<'a, 'i> Sdf<'a, 'i> {
                 format!("frames `{frame_a}` and `{frame_c}` are both on body `{body_a}`"),
             ));
         }
-        let diag = |f: [f64; 3], t: [f64; 3]| {
-            let d = [f[0], f[1], f[2], t[0], t[1], t[2]];
-            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d[i] } else { 0.0 }))
-        };
-        Ok(ModelBushing {
-            name: unique(names, label),
-            body_a,
-            body_c,
-            body_a_from_frame_a: ModelPose::from_pose(&a_from),
-            body_c_from_frame_c: ModelPose::from_pose(&c_from),
-            stiffness: diag(kf, kt),
-            damping: diag(cf, ct),
-            preload: [0.0; 6],
-            rest: [0.0; 6],
-            source: cx.source(n),
-        })
+        Ok(drake::drake_bushing(
+            unique(names, label),
+            (body_a, &a_from),
+            (body_c, &c_from),
+            [kf, kt, cf, ct],
+            cx.source(n),
+        ))
     }
 
     fn spring(

@@ -220,3 +220,13 @@ pub(crate) fn scalar(text: &str) -> Option<f64> {
         .and_then(|v| <[f64; 1]>::try_from(v).ok())
         .map(|[x]| x)
 }
+
+/// A model file's text and its name for messages (the path as given).
+pub(crate) fn read_file(path: &std::path::Path) -> Result<(String, String), UrdfError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
+        origin: origin.clone(),
+        message: e.to_string(),
+    })?;
+    Ok((text, origin))
+}
