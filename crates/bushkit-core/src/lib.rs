@@ -33,9 +33,8 @@ pub use set::{ElementHandle, ElementSet};
 pub use spring::{LinearSpring, LinearSpringBuilder};
 pub use tree::{Coordinate, CoordinateKind, JointKind, JointTree, TreeError};
 pub use world::{
-    BushingHandle, BushingSet, CustomElementSet, DampingVelocity, Energy, ImplicitAccuracy,
-    Integrator, LinearSpringHandle, LinearSpringSet, Prescribed, StabilityEstimate, TimeStepPolicy,
-    World, WorldOptions,
+    BushingHandle, BushingSet, CustomElementSet, DampingVelocity, Energy, ImplicitAccuracy, Integrator,
+    LinearSpringHandle, LinearSpringSet, Prescribed, StabilityEstimate, TimeStepPolicy, World, WorldOptions,
 };
 
 /// rapier3d-f64, re-exported so users get the exact version bushkit is built on.

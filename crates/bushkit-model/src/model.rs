@@ -254,7 +254,12 @@ impl Model {
     #[must_use]
     pub fn total_mass(&self) -> f64 {
         // `Sum` of no floats is −0.0; a model with only fixed bodies carries 0 kg.
-        self.bodies.iter().filter(|b| !b.fixed).map(|b| b.mass).sum::<f64>() + 0.0
+        self.bodies
+            .iter()
+            .filter(|b| !b.fixed)
+            .map(|b| b.mass)
+            .sum::<f64>()
+            + 0.0
     }
 
     /// The model as pretty JSON.
