@@ -234,10 +234,11 @@ outside their limits (limits are not enforced by the assembly unless --within-li
 joint stays within its limits, or moves towards them if it starts outside). Without --assemble, a model \
 whose elastic energy at the file's pose exceeds its weight times its size (total weight × the \
 extent of the bodies' centres of mass, or 1 J) gets a warning suggesting it; the run still \
-starts from the file's pose.",
+starts from the file's pose. --lift H raises every free body by H metres against gravity after \
+the assembly (Drake's Strandbeest example starts its crossbar 1.35 m up, clear of the floor).",
         after_long_help = "\
 Examples:
-  bushkit simulate StrandbeestBushings.urdf --assemble --duration 1 --dt 1e-3 --integrator implicit
+  bushkit simulate StrandbeestBushings.urdf --assemble --within-limits --lift 1.35 --duration 1 --dt 1e-3 --integrator implicit
   bushkit simulate assets/spine.assembly.ron --duration 0.5 --json
   bushkit simulate robot.urdf --duration 1 --dt 1e-3 --integrator implicit --csv run.csv --sample-dt 0.01
   bushkit simulate arm.sdf --duration 2 --gravity off"
@@ -340,6 +341,11 @@ pub struct SimulateArgs {
     /// With --assemble: keep the joints within their limits while closing the loops.
     #[arg(long, requires = "assemble")]
     pub within_limits: bool,
+
+    /// Raise every free body by this much [m] against gravity (+z without gravity) before the
+    /// run, e.g. to start a model clear of its floor.
+    #[arg(long, value_name = "METERS", allow_hyphen_values = true)]
+    pub lift: Option<f64>,
 }
 
 /// The assembly file and parameter changes every command takes.

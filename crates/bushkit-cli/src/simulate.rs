@@ -137,6 +137,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         warn_open_loops(&world);
         None
     };
+    if let Some(h) = args.lift {
+        lift(&mut world, h)?;
+    }
 
     let (dt, dt_default) = match dt_arg {
         Some(dt) => (dt, false),
@@ -301,6 +304,40 @@ fn assemble_world(world: &mut World, within_limits: bool) -> Result<AssemblyJson
             .map(|v| (v.joint, v.value, v.limits))
             .collect(),
     })
+}
+
+/// `--lift H`: every dynamic body moved by H metres against gravity (+z without gravity).
+fn lift(world: &mut World, h: f64) -> Result<()> {
+    if !h.is_finite() {
+        bail!("--lift must be a finite number of metres, got {h}");
+    }
+    let g = world.options().gravity;
+    let up = if g.length() > 0.0 {
+        -g / g.length()
+    } else {
+        Vector::Z
+    };
+    let handles: Vec<RigidBodyHandle> = world
+        .physics
+        .bodies
+        .iter()
+        .filter(|(_, rb)| rb.is_dynamic())
+        .map(|(h, _)| h)
+        .collect();
+    for handle in handles {
+        if let Some(rb) = world.physics.bodies.get_mut(handle) {
+            let mut p = *rb.position();
+            p.translation += up * h;
+            rb.set_position(p, true);
+        }
+    }
+    eprintln!(
+        "lifted every free body by {h} m along ({}, {}, {})",
+        up.x + 0.0,
+        up.y + 0.0,
+        up.z + 0.0
+    );
+    Ok(())
 }
 
 /// Without `--assemble`: a warning when the elastic energy at the file's pose exceeds the weight
