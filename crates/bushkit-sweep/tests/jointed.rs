@@ -88,9 +88,11 @@ fn a_jointed_pendulum_on_a_moving_base_sweeps_as_its_linear_response_and_the_han
     }
     // 0.05 m/s²: at 0.75 Hz the swing is ≈ 0.04 rad (nonlinearity ≈ θ²/8 ≈ 2e-4).
     // The implicit integrator is not checked here: on this model it measured 3.974 at 0.75 Hz
-    // with dt = 6.67e-3 s (2.0 % above), 3.925 at dt = 1e-3 s (0.7 %), independent of the
-    // amplitude and of the Jacobian refresh policy — as if the joint damper lost a quarter of
-    // its damping (c = 0.030 instead of 0.040 gives 3.975).
+    // with dt = 6.67e-3 s (2.0 % above the linear 3.897), 3.925 at dt = 1e-3 s (0.7 %),
+    // independent of the amplitude and of the Jacobian refresh policy. A free decay of the same
+    // pendulum (fixed ground) gives ζ = 0.0314, 0.0376, 0.0396 at dt = 6.67e-3, 2e-3, 5e-4 s
+    // against the hand 0.0403 (explicit: 0.04030): a negative numerical damping ωh/4, first
+    // order in h, as if the gravity restoring torque through the joint were stepped explicitly.
     for integrator in [Integrator::Explicit] {
         let mut spec = TimeSweepSpec::new("ground", Axis::X, "bob", Axis::X, 0.05, freqs.clone());
         spec.integrator = integrator;
