@@ -87,13 +87,11 @@ fn a_jointed_pendulum_on_a_moving_base_sweeps_as_its_linear_response_and_the_han
         );
     }
     // 0.05 m/s²: at 0.75 Hz the swing is ≈ 0.04 rad (nonlinearity ≈ θ²/8 ≈ 2e-4).
-    // The implicit integrator is not checked here: on this model it measured 3.974 at 0.75 Hz
-    // with dt = 6.67e-3 s (2.0 % above the linear 3.897), 3.925 at dt = 1e-3 s (0.7 %),
-    // independent of the amplitude and of the Jacobian refresh policy. A free decay of the same
-    // pendulum (fixed ground) gives ζ = 0.0314, 0.0376, 0.0396 at dt = 6.67e-3, 2e-3, 5e-4 s
-    // against the hand 0.0403 (explicit: 0.04030): a negative numerical damping ωh/4, first
-    // order in h, as if the gravity restoring torque through the joint were stepped explicitly.
-    for integrator in [Integrator::Explicit] {
+    // Both integrators. The implicit one first missed the joints' geometric stiffness (the
+    // gravity restoring torque through the joint was stepped explicitly: 3.974 at 0.75 Hz with
+    // dt = 6.67e-3 s, 2.0 % above the linear 3.897, a numerical damping of −ωh/4); with the
+    // Hᵀ term in the reduced solve it measures 3.9085 (+0.29 %).
+    for integrator in [Integrator::Explicit, Integrator::Implicit] {
         let mut spec = TimeSweepSpec::new("ground", Axis::X, "bob", Axis::X, 0.05, freqs.clone());
         spec.integrator = integrator;
         spec.progress = false;

@@ -208,6 +208,9 @@ pub(super) struct Implicit {
     element_matrix: Vec<Matrix12>,
     /// Right-hand side over the body coordinates (6 per dynamic body).
     rhs: Vec<f64>,
+    /// `F_n`: every dynamic body's wrench at `t_n` (gravity and elements; 6 per body), for the
+    /// joints' geometric stiffness in the reduced solve.
+    force: Vec<f64>,
     /// The solution `Δv` over the body coordinates (6 per dynamic body).
     dv: Vec<f64>,
     /// The state the factored matrix was built at ([`JacobianRefresh::Frozen`]).
@@ -325,6 +328,7 @@ impl Implicit {
             mass: vec![Matrix6::zeros(); n],
             element_matrix: vec![Matrix12::zeros(); ends.len()],
             rhs: vec![0.0; 6 * n],
+            force: vec![0.0; 6 * n],
             dv: vec![0.0; 6 * n],
             refresh: RefreshState {
                 valid: false,
@@ -636,6 +640,7 @@ fn add_element(
         let Some(row) = dyn_row(ends[r / 6], r % 6) else {
             continue;
         };
+        imp.force[row] += w[r];
         let mut s = k.h * w[r];
         for c in 0..12 {
             s += k.hh2 * jq[(r, c)] * vel[c];
@@ -949,6 +954,7 @@ impl World {
             let f = g * (imp.mass[i][(0, 0)] * scale);
             let r = &mut imp.rhs[6 * i..6 * i + 6];
             r.copy_from_slice(&[h * f.x, h * f.y, h * f.z, 0.0, 0.0, 0.0]);
+            imp.force[6 * i..6 * i + 6].copy_from_slice(&[f.x, f.y, f.z, 0.0, 0.0, 0.0]);
         }
         let coefficients = Coefficients {
             h,
@@ -1230,6 +1236,23 @@ impl World {
                             .sum::<f64>();
                     }
                 }
+                // The generalized velocity u_n (M-weighted least squares of the body twists,
+                // exact when they satisfy the joints), from the reduced mass matrix alone.
+                let nr = matrix.nrows();
+                let mut mv = DVector::zeros(nr);
+                for (i, cols) in columns.iter().enumerate() {
+                    let v = twist(&imp.states[i]);
+                    let m = &imp.mass[i];
+                    let mvi: [f64; 6] = std::array::from_fn(|a| (0..6).map(|b| m[(a, b)] * v[b]).sum());
+                    for &c in cols {
+                        mv[c] += (0..6).map(|a| jacobian[(6 * i + a, c)] * mvi[a]).sum::<f64>();
+                    }
+                }
+                let u_n = matrix
+                    .clone()
+                    .cholesky()
+                    .map(|ch| ch.solve(&mv))
+                    .ok_or(singular.clone())?;
                 for (ei, ends) in imp.ends.iter().enumerate() {
                     let mut bodies = [None; 2];
                     for (k, end) in ends.iter().enumerate() {
@@ -1247,6 +1270,18 @@ impl World {
                     element_columns.sort_unstable();
                     element_columns.dedup();
                     add_reduced_pair(matrix, jacobian, &imp.element_matrix[ei], bodies, element_columns);
+                }
+                // The joints' geometric stiffness: ∂Q/∂θ = Jᵀ·D·J + Hᵀ with
+                // H = Σ_b ∂J_b/∂θ · F_b (the modal linearization's term), so the reduced
+                // trapezoid is (Jᵀ A J − (h²/4)·Hᵀ)·Δu = Jᵀ b + (h²/2)·Hᵀ·u_n.
+                let force = DVector::from_column_slice(&imp.force);
+                let hd = tree.jacobian_derivative(&state_of, &force);
+                let (h4, hh2) = (0.25 * h * h, 0.5 * h * h);
+                for j in 0..nr {
+                    for k in 0..nr {
+                        matrix[(j, k)] -= h4 * hd[(k, j)];
+                        rhs[j] += hh2 * hd[(k, j)] * u_n[k];
+                    }
                 }
                 if !lu_factor(matrix, pivots) {
                     return Err(singular);
