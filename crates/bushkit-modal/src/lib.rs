@@ -28,8 +28,8 @@ pub mod linear;
 pub mod modes;
 pub mod reduction;
 
-pub use assemble::{AssembleOptions, Assembly, LimitViolation, assemble};
 pub use analysis::{Analysis, AnalysisError, analyze, classify_options};
+pub use assemble::{AssembleOptions, Assembly, LimitViolation, assemble};
 pub use classify::{
     Axes, ClassifyOptions, DirectionShares, ModeDescription, Motion, describe, describe_mode,
 };
