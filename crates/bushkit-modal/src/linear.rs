@@ -12,7 +12,7 @@
 use std::collections::HashMap;
 
 use bushkit_core::math::perturb_pose;
-use bushkit_core::rapier::dynamics::{LockedAxes, RigidBodyHandle};
+use bushkit_core::rapier::dynamics::RigidBodyHandle;
 use bushkit_core::rapier::math::Vector;
 use bushkit_core::{BodyState, World};
 use nalgebra::{DMatrix, DVector};
@@ -274,14 +274,7 @@ pub(crate) fn layout(world: &World, states: &HashMap<RigidBodyHandle, BodyState>
         };
         if rb.is_dynamic() {
             let locked = rb.locked_axes();
-            let flags = [
-                LockedAxes::TRANSLATION_LOCKED_X,
-                LockedAxes::TRANSLATION_LOCKED_Y,
-                LockedAxes::TRANSLATION_LOCKED_Z,
-                LockedAxes::ROTATION_LOCKED_X,
-                LockedAxes::ROTATION_LOCKED_Y,
-                LockedAxes::ROTATION_LOCKED_Z,
-            ];
+            let flags = bushkit_core::tree::AXIS_LOCKS;
             for (a, f) in flags.iter().enumerate() {
                 if !locked.contains(*f) {
                     info.dofs[a] = Some(dofs.len());

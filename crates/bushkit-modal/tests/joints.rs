@@ -23,15 +23,13 @@ use bushkit_core::rapier::glamx::glam::{DQuat, DVec3};
 use bushkit_core::rapier::prelude::*;
 use bushkit_core::{BodyState, ForceElement, World, WorldOptions};
 use bushkit_modal::*;
-use bushkit_model::{
-    JOINT_SPRING_KIND, JointKind, JointSpring, Model, ModelBody, ModelBushing, ModelJoint, ModelPose,
-};
+use bushkit_model::{JOINT_SPRING_KIND, JointKind, JointSpring, Model, ModelBushing, ModelJoint, ModelPose};
 use bushkit_sweep::{LinearResponse, OutputPoint};
 use nalgebra::{Complex, DMatrix, DVector, UnitQuaternion, Vector3};
 
 mod common;
 
-use common::arm::{Arm, G, gen_eigen, log};
+use common::arm::{Arm, G, at, gen_eigen, link, log, revolute};
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
@@ -41,34 +39,8 @@ fn diag3(d: [f64; 3]) -> [[f64; 3]; 3] {
     [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]]
 }
 
-fn link(name: &str, pose: DPose3, mass: f64, com: [f64; 3], inertia: [[f64; 3]; 3]) -> ModelBody {
-    let mut b = ModelBody::new(name, mass, inertia);
-    b.assembly_from_body = ModelPose::from_pose(&pose);
-    b.com = com;
-    b
-}
-
-/// A revolute joint whose frame is the child's body frame (URDF's convention).
-fn revolute(name: &str, parent: &str, child: &str, parent_from_joint: DPose3, axis: [f64; 3]) -> ModelJoint {
-    ModelJoint {
-        name: name.into(),
-        kind: JointKind::Revolute { axis, limits: None },
-        parent: parent.into(),
-        child: child.into(),
-        parent_from_joint: ModelPose::from_pose(&parent_from_joint),
-        child_from_joint: ModelPose::IDENTITY,
-        damping: 0.0,
-        spring: None,
-        source: format!("joints.rs:{name}"),
-    }
-}
-
 fn rot_z(a: f64) -> DPose3 {
     DPose3::from_rotation(DQuat::from_rotation_z(a))
-}
-
-fn at(x: f64, y: f64, z: f64) -> DPose3 {
-    DPose3::from_translation(DVec3::new(x, y, z))
 }
 
 fn omega2(modes: &Modes) -> Vec<f64> {

@@ -322,14 +322,7 @@ pub(super) fn build(
             } else {
                 LockedAxes::empty()
             };
-            let flags = [
-                LockedAxes::TRANSLATION_LOCKED_X,
-                LockedAxes::TRANSLATION_LOCKED_Y,
-                LockedAxes::TRANSLATION_LOCKED_Z,
-                LockedAxes::ROTATION_LOCKED_X,
-                LockedAxes::ROTATION_LOCKED_Y,
-                LockedAxes::ROTATION_LOCKED_Z,
-            ];
+            let flags = super::AXIS_LOCKS;
             const SUFFIX: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
             for (axis, f) in flags.iter().enumerate() {
                 if locked.contains(*f) {

@@ -112,6 +112,16 @@ use thiserror::Error;
 use crate::element::BodyState;
 use crate::world::World;
 
+/// rapier's lock flag of each body tangent coordinate, in coordinate order (x, y, z, rx, ry, rz).
+pub const AXIS_LOCKS: [rapier3d_f64::dynamics::LockedAxes; 6] = [
+    rapier3d_f64::dynamics::LockedAxes::TRANSLATION_LOCKED_X,
+    rapier3d_f64::dynamics::LockedAxes::TRANSLATION_LOCKED_Y,
+    rapier3d_f64::dynamics::LockedAxes::TRANSLATION_LOCKED_Z,
+    rapier3d_f64::dynamics::LockedAxes::ROTATION_LOCKED_X,
+    rapier3d_f64::dynamics::LockedAxes::ROTATION_LOCKED_Y,
+    rapier3d_f64::dynamics::LockedAxes::ROTATION_LOCKED_Z,
+];
+
 /// What a joint-tree coordinate is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CoordinateKind {

@@ -416,14 +416,7 @@ fn band_order(w: &World, dynamic: &[RigidBodyHandle], ends: &[[End; 2]]) -> (Vec
         a.dedup();
     }
     let order = reverse_cuthill_mckee(&adj);
-    let flags = [
-        LockedAxes::TRANSLATION_LOCKED_X,
-        LockedAxes::TRANSLATION_LOCKED_Y,
-        LockedAxes::TRANSLATION_LOCKED_Z,
-        LockedAxes::ROTATION_LOCKED_X,
-        LockedAxes::ROTATION_LOCKED_Y,
-        LockedAxes::ROTATION_LOCKED_Z,
-    ];
+    let flags = crate::tree::AXIS_LOCKS;
     let mut coord = vec![[None; 6]; n];
     let mut next = 0;
     for &i in &order {
@@ -601,6 +594,28 @@ fn element_states(imp: &Implicit, ei: usize) -> (Option<[End; 2]>, BodyState, Bo
     (dynamic.then_some(ends), sa, sb)
 }
 
+/// An element's two ends at `t_n`: per column, the twist it multiplies in (h²/2)·D·v_n (dynamic
+/// ends), the base motion over the step `(Δx, Δφ | Δv, Δω)` (base ends), and whether any end is
+/// a base.
+fn end_motion(imp: &Implicit, ends: [End; 2]) -> ([f64; 12], [f64; 24], bool) {
+    let mut vel = [0.0; 12];
+    let mut base = [0.0; 24];
+    let mut has_base = false;
+    for (q, end) in ends.iter().enumerate() {
+        match *end {
+            End::Dynamic(i) => vel[6 * q..6 * q + 6].copy_from_slice(&twist(&imp.states[i])),
+            End::Base(b) => {
+                let m = &imp.base_motion[b];
+                base[6 * q..6 * q + 6].copy_from_slice(&m[0..6]);
+                base[12 + 6 * q..12 + 6 * q + 6].copy_from_slice(&m[6..12]);
+                has_base = true;
+            }
+            End::World => {}
+        }
+    }
+    (vel, base, has_base)
+}
+
 /// Add element `ei` (wrench `w` at `t_n`, Jacobians `jac`) to the right-hand side
 /// `h·F_n + (h²/2)·D·v_n + (h/2)·(D_b·Δx_b + E_b·Δv_b)` and store its matrix `−(h/2)·E − (h²/4)·D`.
 fn add_element(
@@ -620,22 +635,7 @@ fn add_element(
         });
     }
     let (jq, jv) = (&jac.d_position, &jac.d_velocity);
-    // Per column: the velocity it multiplies in (h²/2)·D·v_n, or the base motion.
-    let mut vel = [0.0; 12];
-    let mut base = [0.0; 24];
-    let mut has_base = false;
-    for (q, end) in ends.iter().enumerate() {
-        match *end {
-            End::Dynamic(i) => vel[6 * q..6 * q + 6].copy_from_slice(&twist(&imp.states[i])),
-            End::Base(b) => {
-                let m = &imp.base_motion[b];
-                base[6 * q..6 * q + 6].copy_from_slice(&m[0..6]);
-                base[12 + 6 * q..12 + 6 * q + 6].copy_from_slice(&m[6..12]);
-                has_base = true;
-            }
-            End::World => {}
-        }
-    }
+    let (vel, base, has_base) = end_motion(imp, ends);
     for r in 0..12 {
         let Some(row) = dyn_row(ends[r / 6], r % 6) else {
             continue;
@@ -711,21 +711,7 @@ fn add_frozen_jacobian_terms(imp: &mut Implicit, coord: &[[Option<usize>; 6]], k
         }
         let jac = &imp.refresh.jac[ei];
         let (jq, jv) = (&jac.d_position, &jac.d_velocity);
-        let mut vel = [0.0; 12];
-        let mut base = [0.0; 24];
-        let mut has_base = false;
-        for (q, end) in ends.iter().enumerate() {
-            match *end {
-                End::Dynamic(i) => vel[6 * q..6 * q + 6].copy_from_slice(&twist(&imp.states[i])),
-                End::Base(b) => {
-                    let m = &imp.base_motion[b];
-                    base[6 * q..6 * q + 6].copy_from_slice(&m[0..6]);
-                    base[12 + 6 * q..12 + 6 * q + 6].copy_from_slice(&m[6..12]);
-                    has_base = true;
-                }
-                End::World => {}
-            }
-        }
+        let (vel, base, has_base) = end_motion(imp, ends);
         for r in 0..12 {
             let Some(row) = dyn_row(ends[r / 6], r % 6) else {
                 continue;

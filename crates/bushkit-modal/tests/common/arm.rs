@@ -15,11 +15,13 @@ use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 /// Gravity [m/s²] (the SDFormat importer's 9.81 too).
 pub const G: f64 = 9.81;
 
-fn at(x: f64, y: f64, z: f64) -> DPose3 {
+/// A pose at a point, unrotated.
+pub fn at(x: f64, y: f64, z: f64) -> DPose3 {
     DPose3::from_translation(DVec3::new(x, y, z))
 }
 
-fn link(name: &str, pose: DPose3, mass: f64, com: [f64; 3], inertia: [[f64; 3]; 3]) -> ModelBody {
+/// A body with its frame at `pose`, COM `com` in its frame and inertia about the COM.
+pub fn link(name: &str, pose: DPose3, mass: f64, com: [f64; 3], inertia: [[f64; 3]; 3]) -> ModelBody {
     let mut b = ModelBody::new(name, mass, inertia);
     b.assembly_from_body = ModelPose::from_pose(&pose);
     b.com = com;
@@ -27,7 +29,13 @@ fn link(name: &str, pose: DPose3, mass: f64, com: [f64; 3], inertia: [[f64; 3]; 
 }
 
 /// A revolute joint whose frame is the child's body frame (URDF's convention).
-fn revolute(name: &str, parent: &str, child: &str, parent_from_joint: DPose3, axis: [f64; 3]) -> ModelJoint {
+pub fn revolute(
+    name: &str,
+    parent: &str,
+    child: &str,
+    parent_from_joint: DPose3,
+    axis: [f64; 3],
+) -> ModelJoint {
     ModelJoint {
         name: name.into(),
         kind: JointKind::Revolute { axis, limits: None },
@@ -37,7 +45,7 @@ fn revolute(name: &str, parent: &str, child: &str, parent_from_joint: DPose3, ax
         child_from_joint: ModelPose::IDENTITY,
         damping: 0.0,
         spring: None,
-        source: format!("arm.rs:{name}"),
+        source: format!("test:{name}"),
     }
 }
 
