@@ -21,6 +21,9 @@
 //! force rewritten (rapier's change tracking of the modified bodies, which `world_step` cannot
 //! avoid), and the load average.
 //!
+//! To profile the step alone: `BUSHKIT_PROFILE_STEPS=2000000 perf record … target/release/deps/step-…`
+//! runs only that many `world_step`s (after the settling) and exits.
+//!
 //! Run: `cargo bench --bench step` (add `-- --sample-count 1000 --sample-size 100` for steadier
 //! figures on a busy machine).
 
@@ -34,6 +37,19 @@ use divan::Bencher;
 use nalgebra::Matrix6;
 
 fn main() {
+    // `BUSHKIT_PROFILE_STEPS=N cargo bench --bench step`: only N steps of `world_step` (for
+    // `perf record`; nothing else runs, so the profile is of that loop alone).
+    if let Some(n) = std::env::var("BUSHKIT_PROFILE_STEPS")
+        .ok()
+        .and_then(|s| s.parse::<u64>().ok())
+    {
+        chosen_kernel();
+        let mut world = settled();
+        for _ in 0..n {
+            world.step().expect("stable step");
+        }
+        return;
+    }
     divan::main();
     ratios();
 }
