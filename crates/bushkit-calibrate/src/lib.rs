@@ -473,6 +473,52 @@ fn check_spec(asm: &Assembly, spec: &CalibrationSpec) -> Result<(), CalibrationE
     spec_file::check(asm, spec, None)
 }
 
+/// Forward differences of the residuals in ln(p).
+struct FiniteDifference<'a> {
+    spec: &'a CalibrationSpec,
+    /// Prior centres (ln).
+    x0: &'a [f64],
+    /// Upper bounds (ln): a step that would cross one is taken backwards.
+    hi: &'a [f64],
+    /// Step in ln(p).
+    step: f64,
+}
+
+impl FiniteDifference<'_> {
+    /// The Jacobian of the residuals `r` at `x` (`asm` set to `x`), one column per parameter,
+    /// evaluated in parallel (each evaluation builds its own world).
+    fn jacobian(
+        &self,
+        asm: &Assembly,
+        x: &[f64],
+        r: &DVector<f64>,
+        track: &Tracking,
+    ) -> Result<DMatrix<f64>, CalibrationError> {
+        use rayon::prelude::*;
+        let columns: Vec<Result<DVector<f64>, CalibrationError>> = (0..x.len())
+            .into_par_iter()
+            .map(|j| {
+                let mut xa = x.to_vec();
+                let step = if xa[j] + self.step > self.hi[j] {
+                    -self.step
+                } else {
+                    self.step
+                };
+                xa[j] += step;
+                let mut a = asm.clone();
+                set(&mut a, self.spec, &xa)?;
+                let e = evaluate(&a, self.spec, track)?;
+                Ok((residuals(self.spec, &xa, self.x0, &e.achieved) - r) / step)
+            })
+            .collect();
+        let mut jac = DMatrix::zeros(r.len(), x.len());
+        for (j, c) in columns.into_iter().enumerate() {
+            jac.set_column(j, &c?);
+        }
+        Ok(jac)
+    }
+}
+
 /// Calibrate `asm` in place (its parameters end at the fitted values).
 pub fn calibrate(asm: &mut Assembly, spec: &CalibrationSpec) -> Result<CalibrationReport, CalibrationError> {
     check_spec(asm, spec)?;
@@ -510,28 +556,18 @@ pub fn calibrate(asm: &mut Assembly, spec: &CalibrationSpec) -> Result<Calibrati
     let mut converged = false;
     let mut iterations = 0;
     let mut jac = DMatrix::zeros(r.len(), np);
-    let h = 1e-5;
+    // The point `jac` was computed at (the report's uncertainty must be that of the result).
+    let mut jac_at: Option<Vec<f64>> = None;
+    let fd = FiniteDifference {
+        spec,
+        x0: &x0,
+        hi: &hi,
+        step: 1e-5,
+    };
     while iterations < spec.max_iterations {
         iterations += 1;
-        // Forward differences in ln(p), in parallel (each evaluation builds its own world).
-        let columns: Vec<Result<DVector<f64>, CalibrationError>> = {
-            use rayon::prelude::*;
-            (0..np)
-                .into_par_iter()
-                .map(|j| {
-                    let mut xa = x.clone();
-                    let step = if xa[j] + h > hi[j] { -h } else { h };
-                    xa[j] += step;
-                    let mut a = asm.clone();
-                    set(&mut a, spec, &xa)?;
-                    let e = evaluate(&a, spec, &track)?;
-                    Ok((residuals(spec, &xa, &x0, &e.achieved) - &r) / step)
-                })
-                .collect()
-        };
-        for (j, c) in columns.into_iter().enumerate() {
-            jac.set_column(j, &c?);
-        }
+        jac = fd.jacobian(asm, &x, &r, &track)?;
+        jac_at = Some(x.clone());
         let jtj = jac.transpose() * &jac;
         let g = jac.transpose() * &r;
         if g.amax() < 1e-12 {
@@ -583,7 +619,13 @@ pub fn calibrate(asm: &mut Assembly, spec: &CalibrationSpec) -> Result<Calibrati
             break;
         }
     }
-    // Sensitivities (unscaled) and uncertainty at the solution.
+    // Sensitivities (unscaled) and uncertainty at the solution: the last Jacobian is that of the
+    // point the last iteration started from, so it is evaluated again when a step was accepted
+    // at the iteration limit, or when no iteration ran (`max_iterations = 0`: a report of the
+    // start point).
+    if jac_at.as_deref() != Some(x.as_slice()) {
+        jac = fd.jacobian(asm, &x, &r, &track)?;
+    }
     let nt = spec.targets.len();
     let mut sens = vec![vec![0.0; np]; nt];
     for i in 0..nt {

@@ -103,3 +103,78 @@ fn a_joint_spring_stiffness_is_recovered_from_a_hand_frequency() {
         Some(true)
     );
 }
+
+/// The posterior standard deviation of ln(k_joint) by hand: one target of standard deviation
+/// `sigma_hz` and a prior of width `prior_ln` give the Gauss–Newton information
+/// `J² + 1/prior_ln²` with `J = (∂f/∂ln p)/sigma_hz`, `∂f/∂ln p = f·k/(2(k + m g l_c))` for the
+/// joint stiffness `k = 2.5 p` (from `hand_hz`).
+fn hand_posterior_sigma_ln(p: f64, sigma_hz: f64, prior_ln: f64) -> f64 {
+    let k = 2.5 * p;
+    let dfdx = hand_hz(k) * k / (2.0 * (k + M * G * LC));
+    let j = dfdx / sigma_hz;
+    1.0 / (j * j + 1.0 / (prior_ln * prior_ln)).sqrt()
+}
+
+#[test]
+fn the_reported_uncertainty_is_that_of_the_returned_parameters() {
+    let truth = 3.7;
+    let (sigma_hz, prior_ln) = (0.01, 0.5);
+    let spec = |iterations: usize| CalibrationSpec {
+        parameters: vec![ParameterSpec {
+            name: "k_joint".into(),
+            lower: 0.1,
+            upper: 100.0,
+            prior_sigma_ln: Some(prior_ln),
+            prior_center: Some(1.0),
+        }],
+        targets: vec![Target {
+            name: "swing".into(),
+            kind: TargetKind::ModeFrequency(ModeSelector {
+                near_hz: hand_hz(2.5),
+                kind: None,
+                relevant_in: None,
+                min_eff_mass: None,
+                window_hz: None,
+                most_relevant_in: None,
+            }),
+            value: hand_hz(2.5 * truth),
+            sigma: sigma_hz,
+        }],
+        gravity: true,
+        max_iterations: iterations,
+        freq_grid_hz: Vec::new(),
+    };
+    // Forward differences of step 1e-5 in ln p: a relative error of the order of the step in
+    // ∂f/∂ln p, so 1e-4 is ten times what the difference can cost.
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-4;
+    // No iteration: a report of the start point (it was all zeros before, as if unconstrained).
+    let mut asm = Assembly::from_str(&model(), "pendulum.assembly.ron").unwrap_or_else(|e| panic!("{e}"));
+    let r0 = calibrate(&mut asm, &spec(0)).expect("calibrate");
+    let p0 = &r0.parameters[0];
+    let want0 = hand_posterior_sigma_ln(1.0, sigma_hz, prior_ln);
+    println!("start: σ ln p {} (hand {want0})", p0.posterior_sigma_ln);
+    assert_eq!(p0.fitted, 1.0);
+    assert!(
+        close(p0.posterior_sigma_ln, want0),
+        "{} vs {want0}",
+        p0.posterior_sigma_ln
+    );
+    assert!(p0.constrained);
+    // One iteration from off target: the step is accepted, so the uncertainty must be evaluated
+    // at the new point, not at the start.
+    let mut asm = Assembly::from_str(&model(), "pendulum.assembly.ron").unwrap_or_else(|e| panic!("{e}"));
+    let r1 = calibrate(&mut asm, &spec(1)).expect("calibrate");
+    let p1 = &r1.parameters[0];
+    let want1 = hand_posterior_sigma_ln(p1.fitted, sigma_hz, prior_ln);
+    println!(
+        "one step: k_joint {} , σ ln p {} (hand at the result {want1}, at the start {want0})",
+        p1.fitted, p1.posterior_sigma_ln
+    );
+    assert!((p1.fitted - 1.0).abs() > 0.1, "the step was taken: {}", p1.fitted);
+    assert!(!close(want1, want0), "the two points must differ in uncertainty");
+    assert!(
+        close(p1.posterior_sigma_ln, want1),
+        "{} vs {want1}",
+        p1.posterior_sigma_ln
+    );
+}
