@@ -488,6 +488,34 @@ pub fn checks(an: &Analysis) -> Result<(Vec<Check>, Curves), SweepError> {
             String::new(),
         );
     }
+    // The main peak is the channel's largest response over the investigated range: a rocking
+    // resonance below 0.5 Hz must not leave its tail above the main peak there (issue 15: the
+    // horizontal maxima were rocking peaks). Measured: max TR over the fine grid at ≥ 0.5 Hz over
+    // the main peak's TR (1 when the main peak is the largest).
+    for (id, ch, k, main) in [
+        ("foreaft_main_is_max", "fore-aft (z)", 2, az),
+        ("lateral_main_is_max", "lateral (x)", 0, ax),
+    ] {
+        let (f_max, a_max) = f.iter().zip(&c.tr[k]).filter(|(f, _)| **f >= 0.5).fold(
+            (f64::NAN, f64::NEG_INFINITY),
+            |m, (f, a)| if *a > m.1 { (*f, *a) } else { m },
+        );
+        push(
+            id,
+            format!(
+                "{ch}: \"the main amplification\" is the largest over the investigated 0.5–20 Hz: \
+                 max TR / main-peak TR"
+            ),
+            "VP16 §5, Figs. 6–7; issue 15 (rocking maxima)",
+            true,
+            Role::Fitted,
+            0.0,
+            1.0,
+            "≤ 1 (ours: no tail above the main peak)".into(),
+            a_max / main,
+            format!("largest {a_max:.2} at {f_max:.2} Hz, main peak {main:.2}"),
+        );
+    }
     // "The transmissibility levels are, for the entire region under investigation, lower than
     // that for the vertical channel": count the 40 points where a horizontal channel is not
     // below the vertical, except the rigid-body points (all three within RIGID_BAND of 1).

@@ -24,15 +24,13 @@ fn evaluate(asm: &Assembly) -> Vec<Check> {
 /// the bounds add 1e-6 for rounding, the mode frequencies their fourth decimal.
 const MISSES: &[(&str, f64)] = &[
     // --- fitted, not met (the trade-off: docs/validation.md, "Trade-off")
-    ("mode_0.34", 0.0072),              // 0.3279 Hz, band 0.335–0.345
-    ("mode_0.39", 0.0006),              // 0.3845 Hz, band 0.385–0.395
-    ("mode_6.8", 0.8227),               // 7.6726 Hz, band 6.75–6.85
-    ("mode_15.7", 0.1490),              // 15.5011 Hz, band 15.65–15.75
-    ("margin_4.7", 1.0),                // the 4.72 Hz mode is axial, not sagittal bending
+    ("mode_6.8", 0.8148),               // 7.6647 Hz, band 6.75–6.85
+    ("mode_15.7", 0.1821),              // 15.4680 Hz, band 15.65–15.75 (tied with its runner-up)
+    ("margin_4.7", 1.0),                // the 4.70 Hz mode is axial, not sagittal bending
     ("margin_15.7", 1.0),               // the 11-22 Hz mode is sagittal bending; tie with the runner-up
     ("foreaft_shift", 0.650001),        // f_y − f_z = 4.95 − 3.05 = 1.90 Hz, band 0.75–1.25
     ("lateral_shift", 0.550001),        // f_z − f_x = 3.05 − 3.35 = −0.30 Hz, band 0.25–0.75
-    ("human_stht_peak", 0.1262),        // 2.126 at 4.95 Hz, band 1.5–2.0
+    ("human_stht_peak", 0.1429),        // 2.143 at 4.95 Hz, band 1.5–2.0
     ("human_second_hz", f64::INFINITY), // no vertical TR peak above 6.95 Hz at all
     // --- held out, not met
     ("vertical_peak_2.0", 0.850001),   // nearest peak 3.10 Hz
