@@ -97,10 +97,32 @@ fn run(kernel: Kernel, steps: usize) -> Vec<u64> {
     bits
 }
 
+/// FNV-1a over the numbers' bits.
+fn fingerprint(bits: &[u64]) -> u64 {
+    bits.iter().fold(0xcbf2_9ce4_8422_2325, |h, &x| {
+        x.to_le_bytes()
+            .iter()
+            .fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+    })
+}
+
+/// The fingerprint of the 2000-step result, recorded before the step's own work was reworked
+/// (issue 18): a change of the order of operations anywhere in `apply_forces` (the kernels, the
+/// wrench sums per body, the state read) changes it. Recorded on x86-64 Linux; rapier's use of
+/// the platform's `sin`/`cos` could change it elsewhere.
+const FINGERPRINT_2000: u64 = 0x8133_fa78_3f6d_aa83;
+
 #[test]
 fn every_kernel_steps_the_same_bits() {
     let steps = 2000;
     let scalar = run(Kernel::Scalar, steps);
+    println!("fingerprint of {steps} steps: {:#018x}", fingerprint(&scalar));
+    #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+    assert_eq!(
+        fingerprint(&scalar),
+        FINGERPRINT_2000,
+        "the step's bits changed"
+    );
     // The chain moved (the comparison is not of a model at rest).
     let start = run(Kernel::Scalar, 0);
     assert_ne!(scalar, start);
