@@ -204,14 +204,13 @@ fn time_kernels() -> (Option<f64>, Option<f64>) {
         .map(|i| {
             let t = 0.01 * i as f64;
             let (c, s) = (t.cos(), t.sin());
-            [
-                [0.1 * t, 0.3 * t, -0.2 * t, c],
-                [-s, 0.0, s, c],
-                [0.0, 0.0, 0.0, 1.0],
-                [0.1, -0.2, 0.3, 0.5 * t],
-                [0.2, -0.1, 0.01, 0.02],
-                [0.0, 0.0, 0.0, 0.0],
-            ]
+            flat(&GenericState {
+                com: V3([0.1 * t, 0.3 * t, -0.2 * t]),
+                rot: M3([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]),
+                linvel: V3([0.1, -0.2, 0.3]),
+                angvel: V3([0.5 * t, 0.2, -0.1]),
+                local_com: Vector::new(0.01, 0.02, 0.0),
+            })
         })
         .collect();
     let terms = |i: usize| LaneTerms {
@@ -321,8 +320,10 @@ impl Batch for SpringBatch {
 /// Four values, one per lane.
 type L4 = [f64; LANES];
 
-/// A body's state as the kernels read it, in six rows of four (one load each): centre of
-/// mass, rotation (row-major), velocity, angular velocity, local centre of mass, 3 zeros.
+/// A body's state as the kernels read it, in six rows of four (one load each): first what the
+/// kinematics need — centre of mass, local centre of mass, rotation (row-major), one zero —
+/// then the velocities — velocity, angular velocity, two zeros — so that a kernel transposes
+/// each group just before it uses it.
 pub(crate) type Flat = [[f64; 4]; 6];
 
 /// A state back from its [`Flat`] (the same numbers).
@@ -331,13 +332,13 @@ pub(crate) fn unflat(f: &Flat) -> GenericState<f64> {
     GenericState {
         com: V3([f[0][0], f[0][1], f[0][2]]),
         rot: M3([
-            [f[0][3], f[1][0], f[1][1]],
             [f[1][2], f[1][3], f[2][0]],
             [f[2][1], f[2][2], f[2][3]],
+            [f[3][0], f[3][1], f[3][2]],
         ]),
-        linvel: V3([f[3][0], f[3][1], f[3][2]]),
-        angvel: V3([f[3][3], f[4][0], f[4][1]]),
-        local_com: Vector::new(f[4][2], f[4][3], f[5][0]),
+        linvel: V3([f[4][0], f[4][1], f[4][2]]),
+        angvel: V3([f[4][3], f[5][0], f[5][1]]),
+        local_com: Vector::new(f[0][3], f[1][0], f[1][1]),
     }
 }
 
@@ -346,12 +347,12 @@ pub(crate) fn unflat(f: &Flat) -> GenericState<f64> {
 pub(crate) fn flat(g: &GenericState<f64>) -> Flat {
     let (c, r, v, w, l) = (&g.com.0, &g.rot.0, &g.linvel.0, &g.angvel.0, g.local_com);
     [
-        [c[0], c[1], c[2], r[0][0]],
-        [r[0][1], r[0][2], r[1][0], r[1][1]],
-        [r[1][2], r[2][0], r[2][1], r[2][2]],
+        [c[0], c[1], c[2], l.x],
+        [l.y, l.z, r[0][0], r[0][1]],
+        [r[0][2], r[1][0], r[1][1], r[1][2]],
+        [r[2][0], r[2][1], r[2][2], 0.0],
         [v[0], v[1], v[2], w[0]],
-        [w[1], w[2], l.x, l.y],
-        [l.z, 0.0, 0.0, 0.0],
+        [w[1], w[2], 0.0, 0.0],
     ]
 }
 
@@ -451,34 +452,45 @@ impl Bushing {
     }
 }
 
-/// The bodies `$index[l]` of `$bodies` (`&[Flat]`), lane by lane: each body's six rows,
-/// transposed four bodies at a time into one lane vector per number by the expanding module's
-/// `transpose`. A macro so that it is expanded inside the kernels (a `#[target_feature]`
-/// function cannot be forced inline, and returning 21 vectors through memory costs as much as
-/// the loads).
+/// The bodies `$index[l]` of `$bodies` (`&[Flat]`), lane by lane: the rows `$rows` of each
+/// body's [`Flat`], transposed four bodies at a time into one lane vector per number by the
+/// expanding module's `transpose`. A macro so that it is expanded inside the kernels (a
+/// `#[target_feature]` function cannot be forced inline, and returning the vectors through
+/// memory costs as much as the loads). `gather!(pose …)` gives `(com, rot, local_com)`,
+/// `gather!(velocity …)` `(linvel, angvel)`: a kernel transposes the velocities only where it
+/// needs them, so that they are not held (spilled) through the kinematics.
 #[cfg(target_arch = "x86_64")]
 macro_rules! gather {
-    ($bodies:expr, $index:expr) => {{
+    (@rows $bodies:expr, $index:expr, $k:expr) => {{
         let (bodies, index): (&[Flat], &[usize; LANES]) = ($bodies, $index);
-        let f = [
-            &bodies[index[0]],
-            &bodies[index[1]],
-            &bodies[index[2]],
-            &bodies[index[3]],
+        let k: usize = $k;
+        transpose([
+            &bodies[index[0]][k],
+            &bodies[index[1]][k],
+            &bodies[index[2]][k],
+            &bodies[index[3]][k],
+        ])
+    }};
+    (pose $bodies:expr, $index:expr) => {{
+        let x0 = gather!(@rows $bodies, $index, 0);
+        let x1 = gather!(@rows $bodies, $index, 1);
+        let x2 = gather!(@rows $bodies, $index, 2);
+        let x3 = gather!(@rows $bodies, $index, 3);
+        let com: V = [x0[0], x0[1], x0[2]];
+        let rot: M = [
+            [x1[2], x1[3], x2[0]],
+            [x2[1], x2[2], x2[3]],
+            [x3[0], x3[1], x3[2]],
         ];
-        let rows = |k: usize| transpose([&f[0][k], &f[1][k], &f[2][k], &f[3][k]]);
-        let (x0, x1, x2, x3, x4, x5) = (rows(0), rows(1), rows(2), rows(3), rows(4), rows(5));
-        Bodies {
-            com: [x0[0], x0[1], x0[2]],
-            rot: [
-                [x0[3], x1[0], x1[1]],
-                [x1[2], x1[3], x2[0]],
-                [x2[1], x2[2], x2[3]],
-            ],
-            linvel: [x3[0], x3[1], x3[2]],
-            angvel: [x3[3], x4[0], x4[1]],
-            local_com: [x4[2], x4[3], x5[0]],
-        }
+        let local_com: V = [x0[3], x1[0], x1[1]];
+        (com, rot, local_com)
+    }};
+    (velocity $bodies:expr, $index:expr) => {{
+        let x4 = gather!(@rows $bodies, $index, 4);
+        let x5 = gather!(@rows $bodies, $index, 5);
+        let linvel: V = [x4[0], x4[1], x4[2]];
+        let angvel: V = [x4[3], x5[0], x5[1]];
+        (linvel, angvel)
     }};
 }
 
@@ -613,15 +625,6 @@ macro_rules! kernels {
             add(mul(x4, p47), p03)
         }
 
-        /// The bodies `index[l]`, lane by lane.
-        struct Bodies {
-            com: V,
-            rot: M,
-            linvel: V,
-            angvel: V,
-            local_com: V,
-        }
-
         $(#[$attr])*
         fn load3(x: &[L4; 3]) -> V {
             [load(&x[0]), load(&x[1]), load(&x[2])]
@@ -634,15 +637,17 @@ macro_rules! kernels {
         /// The batch's wrenches; see the module documentation for what it must match.
         $(#[$attr])*
         pub(super) fn kernel(b: &LaneBatch, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) -> [bool; LANES] {
-            let (a, c) = (gather!(bodies, &b.slots.body_a), gather!(bodies, &b.slots.body_b));
+            let (ia, ic) = (&b.slots.body_a, &b.slots.body_b);
             // Kinematics: frame origins, frame rotations, deflection.
-            let arm_a = mul_v(&a.rot, vsub(load3(&b.translation_a), a.local_com));
-            let arm_c = mul_v(&c.rot, vsub(load3(&b.translation_c), c.local_com));
-            let origin_a = vadd(a.com, arm_a);
-            let origin_c = vadd(c.com, arm_c);
+            let (com_a, rot_a, local_com_a) = gather!(pose bodies, ia);
+            let arm_a = mul_v(&rot_a, vsub(load3(&b.translation_a), local_com_a));
+            let (com_c, rot_c, local_com_c) = gather!(pose bodies, ic);
+            let arm_c = mul_v(&rot_c, vsub(load3(&b.translation_c), local_com_c));
+            let origin_a = vadd(com_a, arm_a);
+            let origin_c = vadd(com_c, arm_c);
             let (world_from_a, world_from_c) = match &b.rotations {
-                Some([ra, rc]) => (mul_m(&a.rot, &load33(ra)), mul_m(&c.rot, &load33(rc))),
-                None => (a.rot, c.rot),
+                Some([ra, rc]) => (mul_m(&rot_a, &load33(ra)), mul_m(&rot_c, &load33(rc))),
+                None => (rot_a, rot_c),
             };
             let d = vsub(origin_c, origin_a);
             let pos = tmul_v(&world_from_a, d);
@@ -667,16 +672,18 @@ macro_rules! kernels {
             let q = add(mul(mul(x4, x4), splat(ATAN_SERIES[8])), poly8(&ATAN_SERIES, x));
             let factor = select(small, mul(mul(q, splat(2.0)), inv), splat(f64::NAN));
             let theta = scale(delta, factor);
-            // Rates.
-            let vel_c = vadd(c.linvel, cross(c.angvel, arm_c));
-            let vel_a = vadd(a.linvel, cross(a.angvel, arm_a));
-            let pos_rate = tmul_v(&world_from_a, vsub(vsub(vel_c, vel_a), cross(a.angvel, d)));
+            // Rates (the velocities are transposed only now).
+            let (linvel_c, angvel_c) = gather!(velocity bodies, ic);
+            let (linvel_a, angvel_a) = gather!(velocity bodies, ia);
+            let vel_c = vadd(linvel_c, cross(angvel_c, arm_c));
+            let vel_a = vadd(linvel_a, cross(angvel_a, arm_a));
+            let pos_rate = tmul_v(&world_from_a, vsub(vsub(vel_c, vel_a), cross(angvel_a, d)));
             // β of J_l⁻¹: its series branch holds for every lane the atan branch accepted.
             let beta = poly8(&JINV_SERIES, dot(theta, theta));
             let theta_rate = jinv(
                 theta,
                 beta,
-                tmul_v(&world_from_a, vsub(c.angvel, a.angvel)),
+                tmul_v(&world_from_a, vsub(angvel_c, angvel_a)),
                 false,
             );
             // Force law: f = f_p − K(δ − δ₀) − C·δ̇ (diagonal K, C).
@@ -709,17 +716,21 @@ macro_rules! kernels {
         /// The spring batch's wrenches: `LinearSpring::generic_wrench`, operation for operation.
         $(#[$attr])*
         pub(super) fn spring_kernel(b: &SpringBatch, bodies: &[Flat], out: &mut [[Vector; 4]; LANES]) -> [bool; LANES] {
-            let (a, c) = (gather!(bodies, &b.slots.body_a), gather!(bodies, &b.slots.body_b));
-            let p = vadd(a.com, mul_v(&a.rot, vsub(load3(&b.point_a), a.local_com)));
-            let q = vadd(c.com, mul_v(&c.rot, vsub(load3(&b.point_b), c.local_com)));
+            let (ia, ic) = (&b.slots.body_a, &b.slots.body_b);
+            let (com_a, rot_a, local_com_a) = gather!(pose bodies, ia);
+            let p = vadd(com_a, mul_v(&rot_a, vsub(load3(&b.point_a), local_com_a)));
+            let (com_c, rot_c, local_com_c) = gather!(pose bodies, ic);
+            let q = vadd(com_c, mul_v(&rot_c, vsub(load3(&b.point_b), local_com_c)));
             let d = vsub(q, p);
             let l2 = dot(d, d);
             let long = ge(l2, splat(MIN_SPRING_LENGTH * MIN_SPRING_LENGTH));
             let l = sqrt(l2);
             let u = scale(d, select(long, div(splat(1.0), l), splat(f64::NAN)));
-            let (arm_a, arm_b) = (vsub(p, a.com), vsub(q, c.com));
-            let vp = vadd(a.linvel, cross(a.angvel, arm_a));
-            let vq = vadd(c.linvel, cross(c.angvel, arm_b));
+            let (arm_a, arm_b) = (vsub(p, com_a), vsub(q, com_c));
+            let (linvel_a, angvel_a) = gather!(velocity bodies, ia);
+            let (linvel_c, angvel_c) = gather!(velocity bodies, ic);
+            let vp = vadd(linvel_a, cross(angvel_a, arm_a));
+            let vq = vadd(linvel_c, cross(angvel_c, arm_b));
             let rate = dot(u, vsub(vq, vp));
             let tension = add(
                 mul(add(l, load(&b.neg_free_length)), load(&b.stiffness)),
