@@ -118,11 +118,7 @@ fn every_kernel_steps_the_same_bits() {
     let scalar = run(Kernel::Scalar, steps);
     println!("fingerprint of {steps} steps: {:#018x}", fingerprint(&scalar));
     #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-    assert_eq!(
-        fingerprint(&scalar),
-        FINGERPRINT_2000,
-        "the step's bits changed"
-    );
+    assert_eq!(fingerprint(&scalar), FINGERPRINT_2000, "the step's bits changed");
     // The chain moved (the comparison is not of a model at rest).
     let start = run(Kernel::Scalar, 0);
     assert_ne!(scalar, start);
