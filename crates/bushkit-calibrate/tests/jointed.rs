@@ -43,18 +43,16 @@ fn hand_hz(k: f64) -> f64 {
     ((k + M * G * LC) / io).sqrt() / (2.0 * PI)
 }
 
-#[test]
-fn a_joint_spring_stiffness_is_recovered_from_a_hand_frequency() {
-    let truth = 3.7; // k_joint: stiffness 2.5·3.7 = 9.25 N·m/rad
-    let target = hand_hz(2.5 * truth);
-    let mut asm = Assembly::from_str(&model(), "pendulum.assembly.ron").unwrap_or_else(|e| panic!("{e}"));
-    let spec = CalibrationSpec {
+/// A spec fitting `k_joint` (bounds 0.1–100, prior centred on 1 when `prior_ln` is given) to the
+/// swing mode at `target_hz` with standard deviation `sigma_hz`.
+fn swing_spec(target_hz: f64, sigma_hz: f64, prior_ln: Option<f64>, iterations: usize) -> CalibrationSpec {
+    CalibrationSpec {
         parameters: vec![ParameterSpec {
             name: "k_joint".into(),
             lower: 0.1,
             upper: 100.0,
-            prior_sigma_ln: None,
-            prior_center: None,
+            prior_sigma_ln: prior_ln,
+            prior_center: prior_ln.map(|_| 1.0),
         }],
         targets: vec![Target {
             name: "swing".into(),
@@ -66,13 +64,21 @@ fn a_joint_spring_stiffness_is_recovered_from_a_hand_frequency() {
                 window_hz: None,
                 most_relevant_in: None,
             }),
-            value: target,
-            sigma: 0.001,
+            value: target_hz,
+            sigma: sigma_hz,
         }],
         gravity: true,
-        max_iterations: 50,
+        max_iterations: iterations,
         freq_grid_hz: Vec::new(),
-    };
+    }
+}
+
+#[test]
+fn a_joint_spring_stiffness_is_recovered_from_a_hand_frequency() {
+    let truth = 3.7; // k_joint: stiffness 2.5·3.7 = 9.25 N·m/rad
+    let target = hand_hz(2.5 * truth);
+    let mut asm = Assembly::from_str(&model(), "pendulum.assembly.ron").unwrap_or_else(|e| panic!("{e}"));
+    let spec = swing_spec(target, 0.001, None, 50);
     // The model's own frequency at the start is the hand value at k_joint = 1 (the selector's
     // guess), so the fit starts off target.
     let start = evaluate_targets(&asm, &spec).expect("targets");
@@ -119,31 +125,7 @@ fn hand_posterior_sigma_ln(p: f64, sigma_hz: f64, prior_ln: f64) -> f64 {
 fn the_reported_uncertainty_is_that_of_the_returned_parameters() {
     let truth = 3.7;
     let (sigma_hz, prior_ln) = (0.01, 0.5);
-    let spec = |iterations: usize| CalibrationSpec {
-        parameters: vec![ParameterSpec {
-            name: "k_joint".into(),
-            lower: 0.1,
-            upper: 100.0,
-            prior_sigma_ln: Some(prior_ln),
-            prior_center: Some(1.0),
-        }],
-        targets: vec![Target {
-            name: "swing".into(),
-            kind: TargetKind::ModeFrequency(ModeSelector {
-                near_hz: hand_hz(2.5),
-                kind: None,
-                relevant_in: None,
-                min_eff_mass: None,
-                window_hz: None,
-                most_relevant_in: None,
-            }),
-            value: hand_hz(2.5 * truth),
-            sigma: sigma_hz,
-        }],
-        gravity: true,
-        max_iterations: iterations,
-        freq_grid_hz: Vec::new(),
-    };
+    let spec = |iterations: usize| swing_spec(hand_hz(2.5 * truth), sigma_hz, Some(prior_ln), iterations);
     // Forward differences of step 1e-5 in ln p: a relative error of the order of the step in
     // ∂f/∂ln p, so 1e-4 is ten times what the difference can cost.
     let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-4;
