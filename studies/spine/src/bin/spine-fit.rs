@@ -173,6 +173,15 @@ impl Problem {
             x[i] = x[i].clamp(self.lo[i], self.hi[i]);
         }
     }
+
+    /// `x` with coordinate `i` moved by `d` and clamped to the bounds; `None` if the bound
+    /// leaves it where it was.
+    fn moved(&self, x: &[f64], i: usize, d: f64) -> Option<Vec<f64>> {
+        let mut y = x.to_vec();
+        y[i] += d;
+        self.clamp(&mut y);
+        (y[i] != x[i]).then_some(y)
+    }
 }
 
 /// A small deterministic generator (splitmix64), so a run is reproducible from its seed.
@@ -220,24 +229,15 @@ fn coordinate_search(p: &mut Problem, x0: &[f64], f0: f64, step0: f64, budget: u
                 continue;
             }
             for dir in [1.0, -1.0] {
-                let mut y = x.clone();
-                y[i] += dir * step;
-                p.clamp(&mut y);
-                if y[i] == x[i] {
+                let Some(y) = p.moved(&x, i, dir * step) else {
                     continue;
-                }
+                };
                 let s = p.evaluate(&y);
                 if s.total < f - 1e-9 {
                     // Try to keep going in the same direction (a doubled step).
                     let mut last = summary(&s);
                     let (mut xb, mut fb) = (y, s.total);
-                    loop {
-                        let mut z = xb.clone();
-                        z[i] += dir * step;
-                        p.clamp(&mut z);
-                        if z[i] == xb[i] {
-                            break;
-                        }
+                    while let Some(z) = p.moved(&xb, i, dir * step) {
                         let sz = p.evaluate(&z);
                         if sz.total < fb - 1e-9 {
                             last = summary(&sz);
